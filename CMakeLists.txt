@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.20)
+project(isph VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# -march is left generic on purpose: results must be bit-identical on every machine CI may use.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(isph_core STATIC
+  src/core/kernel.cpp
+  src/core/neighbour_search.cpp
+  src/core/particles.cpp
+  src/physics/pair_geometry.cpp
+  src/physics/free_surface.cpp
+  src/physics/conventional_operators.cpp
+  src/physics/shifting.cpp
+  src/physics/wall_contact.cpp
+  src/pressure/sparse_matrix.cpp
+  src/pressure/krylov.cpp
+  src/pressure/ppe_assembly.cpp
+  src/pressure/ppe_solver.cpp
+  src/cases/case_config.cpp
+  src/cases/tank_builder.cpp
+  src/io/vtk_writer.cpp
+  src/io/csv_writer.cpp
+  src/io/checkpoint.cpp
+  src/sim/simulation.cpp
+  src/sim/observers.cpp
+  src/app/run_command.cpp
+  src/app/progress.cpp
+)
+target_include_directories(isph_core PUBLIC src)
+target_compile_definitions(isph_core PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
+target_compile_options(isph_core PRIVATE -Wall -Wextra)
+target_link_libraries(isph_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(isph src/app/main.cpp)
+target_link_libraries(isph PRIVATE isph_core)
+set_target_properties(isph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+option(ISPH_BUILD_TESTS "Build the tests" ON)
+if(ISPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+option(ISPH_BUILD_BENCH "Build the benchmarks" ON)
+if(ISPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

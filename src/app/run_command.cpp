@@ -1,0 +1,268 @@
+#include "app/run_command.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/progress.hpp"
+#include "cases/case_config.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/csv_writer.hpp"
+#include "io/vtk_writer.hpp"
+#include "sim/observers.hpp"
+#include "sim/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace isph {
+namespace {
+
+constexpr double kCflWarning = 0.5;  // u_max dt / h
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> probe_columns(const CaseConfig& c) {
+  std::vector<std::string> cols;
+  for (const auto& p : c.probes) cols.push_back(p.name);
+  return cols;
+}
+
+const std::vector<std::string> kDiagnosticColumns = {"volume",   "kinetic_energy", "potential_energy", "front_x",
+                                                      "column_height", "max_speed", "ppe_iterations"};
+
+std::int64_t steps_for(double interval, double dt) {
+  if (interval <= 0.0) return 0;
+  return std::max<std::int64_t>(1, std::llround(interval / dt));
+}
+
+class Run {
+ public:
+  Run(const RunOptions& o, CaseConfig c, std::string fingerprint)
+      : opt_(o), config_(std::move(c)), fingerprint_(std::move(fingerprint)), sim_(config_) {
+    out_ = opt_.out_dir;
+    dt_ = sim_.dt();
+    total_steps_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(config_.end / dt_ - 1e-9)));
+    frame_every_ = steps_for(config_.output_interval, dt_);
+    sample_every_ = std::max<std::int64_t>(1, steps_for(config_.sample_interval, dt_));
+    checkpoint_every_ = steps_for(config_.checkpoint_interval, dt_);
+  }
+
+  void start_fresh() {
+    fs::create_directories(out_ / "frames");
+    for (const auto& e : fs::directory_iterator(out_ / "frames")) fs::remove(e.path());
+    for (const char* f : {"checkpoint.bin", "summary.json"}) fs::remove(out_ / f);
+    probes_.create(out_ / "probes.csv", probe_columns(config_));
+    diagnostics_.create(out_ / "diagnostics.csv", kDiagnosticColumns);
+    initial_volume_ = compute_diagnostics(sim_, StepReport{}).volume;
+    observe(StepReport{}, true, true);
+  }
+
+  void resume(const Checkpoint& c) {
+    sim_.restore(c.particles, c.clock);
+    frames_ = c.frames;
+    stats_ = c.stats;
+    initial_volume_ = c.initial_volume;
+    probes_.resume(out_ / "probes.csv", c.probes_bytes);
+    diagnostics_.resume(out_ / "diagnostics.csv", c.diagnostics_bytes);
+    write_pvd(out_ / "particles.pvd", frames_);
+  }
+
+  int loop() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t first = sim_.step_index();
+    Progress progress(total_steps_ * dt_, total_steps_, first, opt_.quiet);
+    bool warned_cfl = false, warned_ppe = false;
+    while (sim_.step_index() < total_steps_) {
+      const StepReport report = sim_.step();
+      const std::int64_t step = sim_.step_index();
+      stats_.ppe_iterations_sum += report.ppe_iterations;
+      stats_.wall_crossings += static_cast<std::int64_t>(report.wall_crossings);
+      const double cfl = report.max_speed * dt_ / sim_.kernel().h();
+      stats_.cfl_max = std::max(stats_.cfl_max, cfl);
+      if (!report.ppe_converged) {
+        ++stats_.ppe_unconverged_steps;
+        if (!warned_ppe) {
+          progress.finish();
+          fmt::print(stderr, "warning: step {}: the PPE solve stopped at relative residual {:.2e} after {} iterations "
+                             "(solver.tolerance = {:g}); counted in summary.json\n",
+                     step, report.ppe_residual, report.ppe_iterations, config_.tolerance);
+          warned_ppe = true;
+        }
+      }
+      if (cfl > kCflWarning && !warned_cfl) {
+        progress.finish();
+        fmt::print(stderr, "warning: step {} (t = {:.4f} s): CFL number u_max dt / h = {:.2f} exceeds {}; "
+                           "consider a smaller time.dt\n", step, sim_.time(), cfl, kCflWarning);
+        warned_cfl = true;
+      }
+      if (const auto why = sim_.check_state()) {
+        progress.finish();
+        elapsed_ = stats_.wall_seconds + seconds(t0);
+        probes_.flush();
+        diagnostics_.flush();
+        write_pvd(out_ / "particles.pvd", frames_);
+        write_summary("diverged", *why);
+        fmt::print(stderr, "error: the run diverged at step {} (t = {:.5f} s): {}; frames written so far are kept in {}\n",
+                   step, sim_.time(), *why, out_.string());
+        return 3;
+      }
+      const bool last = step == total_steps_;
+      observe(report, last || step % sample_every_ == 0, last || (frame_every_ > 0 && step % frame_every_ == 0));
+      if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0 && !last) {
+        elapsed_ = stats_.wall_seconds + seconds(t0);
+        checkpoint();
+      }
+      progress.update(sim_.time(), step);
+    }
+    progress.finish();
+    elapsed_ = stats_.wall_seconds + seconds(t0);
+    probes_.flush();
+    diagnostics_.flush();
+    write_summary("ok", "");
+    return 0;
+  }
+
+ private:
+  static double seconds(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  void observe(const StepReport& report, bool sample, bool frame) {
+    if (sample) {
+      const NeighbourSearch& search = sim_.search_at_current_positions();
+      probes_.row(sim_.time(), sample_probes(sim_, search, config_.probes));
+      const Diagnostics d = compute_diagnostics(sim_, report);
+      diagnostics_.row(sim_.time(), {d.volume, d.kinetic_energy, d.potential_energy, d.front_x, d.column_height,
+                                     d.max_speed, double(d.ppe_iterations)});
+      if (initial_volume_ > 0.0)
+        stats_.volume_error_max = std::max(stats_.volume_error_max, std::abs(d.volume - initial_volume_) / initial_volume_);
+    }
+    if (frame) {
+      const std::string name = fmt::format("frames/frame_{:06d}.vtu", frames_.size());
+      write_vtu(out_ / name, sim_.particles());
+      frames_.push_back({sim_.time(), name});
+      write_pvd(out_ / "particles.pvd", frames_);
+    }
+  }
+
+  void checkpoint() {
+    probes_.flush();
+    diagnostics_.flush();
+    Checkpoint c;
+    c.case_fingerprint = fingerprint_;
+    c.clock = sim_.clock();
+    c.particles = sim_.particles();
+    c.frames = frames_;
+    c.probes_bytes = probes_.size();
+    c.diagnostics_bytes = diagnostics_.size();
+    c.initial_volume = initial_volume_;
+    c.stats = stats_;
+    c.stats.wall_seconds = elapsed_;
+    save_checkpoint(out_ / "checkpoint.bin", c);
+    // Both the interrupted and the uninterrupted run rebuild their neighbour lists here, so they
+    // stay identical to the last bit.
+    sim_.force_neighbour_rebuild();
+  }
+
+  void write_summary(const std::string& status, const std::string& reason) {
+    const Particles& P = sim_.particles();
+    const StepTimings& t = sim_.timings();
+    const std::int64_t steps = sim_.step_index();
+    nlohmann::ordered_json j;
+    j["status"] = status;
+    if (!reason.empty()) j["reason"] = reason;
+    j["steps"] = steps;
+    j["sim_time"] = sim_.time();
+    j["wall_seconds"] = elapsed_;
+    j["n_fluid"] = P.n_fluid;
+    j["n_wall"] = P.n_wall();
+    j["particle_steps_per_second"] = elapsed_ > 0.0 ? double(P.n_fluid) * double(steps) / elapsed_ : 0.0;
+    j["ppe_iterations_mean"] = steps > 0 ? double(stats_.ppe_iterations_sum) / double(steps) : 0.0;
+    j["volume_error_max"] = stats_.volume_error_max;
+    j["case"] = config_.name;
+    j["version"] = ISPH_VERSION;
+    j["dx"] = config_.dx;
+    j["dt"] = dt_;
+    j["h_over_dx"] = config_.h_over_dx;
+    j["scheme"] = config_.scheme;
+    j["pressure_mode"] = config_.pressure;
+    j["linear_solver"] = config_.linear_solver;
+    j["ppe_unconverged_steps"] = stats_.ppe_unconverged_steps;
+    j["wall_crossings"] = stats_.wall_crossings;
+    j["cfl_max"] = stats_.cfl_max;
+    j["threads"] = omp_get_max_threads();
+    j["seconds_this_session"] = {{"neighbours", t.neighbours}, {"operators", t.operators},
+                                 {"ppe_assembly", t.assembly}, {"ppe_solve", t.solve}, {"rest", t.rest}};
+    write_atomically(out_ / "summary.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  }
+
+  RunOptions opt_;
+  CaseConfig config_;
+  std::string fingerprint_;
+  Simulation sim_;
+  fs::path out_;
+  double dt_ = 0.0, initial_volume_ = 0.0, elapsed_ = 0.0;
+  std::int64_t total_steps_ = 0, frame_every_ = 0, sample_every_ = 1, checkpoint_every_ = 0;
+  CsvLog probes_, diagnostics_;
+  std::vector<FrameEntry> frames_;
+  RunStatistics stats_;
+};
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  RunOptions o = options;
+  CaseConfig config;
+  try {
+    config = load_case(o.case_file, o.overrides);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  if (o.out_dir.empty()) o.out_dir = (fs::path("out") / fs::path(o.case_file).stem()).string();
+  std::string fingerprint = read_file(o.case_file);
+  for (const auto& s : o.overrides) fingerprint += "\n--set " + s;
+
+  Checkpoint checkpoint;
+  if (o.resume) {
+    try {
+      checkpoint = load_checkpoint(fs::path(o.out_dir) / "checkpoint.bin");
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: cannot resume: {}\n", e.what());
+      return 2;
+    }
+    if (checkpoint.case_fingerprint != fingerprint) {
+      fmt::print(stderr, "error: cannot resume: {} was written for another case file or other --set values\n",
+                 (fs::path(o.out_dir) / "checkpoint.bin").string());
+      return 2;
+    }
+  }
+  try {
+    Run run(o, config, fingerprint);
+    if (o.resume) {
+      run.resume(checkpoint);
+      if (!o.quiet) fmt::print(stderr, "resuming {} at step {} (t = {:.4f} s)\n", config.name, checkpoint.clock.step,
+                               double(checkpoint.clock.step) * config.time_step());
+    } else {
+      run.start_fresh();
+    }
+    return run.loop();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace isph

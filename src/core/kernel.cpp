@@ -1,0 +1,18 @@
+#include "core/kernel.hpp"
+
+#include <numbers>
+
+namespace isph {
+
+CubicSpline2D::CubicSpline2D(double h)
+    : h_(h), inv_h_(1.0 / h), sigma_(10.0 / (7.0 * std::numbers::pi * h * h)) {}
+
+double lattice_kernel_sum(const CubicSpline2D& kernel, double dx) {
+  const int n = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+  double sum = 0.0;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b) sum += kernel.value(dx * std::sqrt(double(a * a + b * b)));
+  return sum;
+}
+
+}  // namespace isph

@@ -1,0 +1,43 @@
+#pragma once
+// Cubic B-spline kernel in 2D (Monaghan & Lattanzio 1985), support radius 2h.
+//   W(q) = sigma * { 1 - 1.5 q^2 + 0.75 q^3      0 <= q < 1
+//                  { 0.25 (2 - q)^3              1 <= q < 2
+//                  { 0                           q >= 2,      q = r/h, sigma = 10 / (7 pi h^2).
+// The gradient is returned as F(r) with grad_i W(r_ij) = F(r) * (r_i - r_j); F <= 0.
+#include <cmath>
+
+namespace isph {
+
+class CubicSpline2D {
+ public:
+  explicit CubicSpline2D(double h);
+
+  double h() const { return h_; }
+  double support() const { return 2.0 * h_; }
+
+  double value(double r) const {
+    const double q = r * inv_h_;
+    if (q >= 2.0) return 0.0;
+    if (q < 1.0) return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double t = 2.0 - q;
+    return sigma_ * 0.25 * t * t * t;
+  }
+
+  // dW/dr divided by r, so that grad_i W = gradient_factor(r) * r_ij. Finite at r -> 0.
+  double gradient_factor(double r) const {
+    const double q = r * inv_h_;
+    if (q >= 2.0) return 0.0;
+    if (q < 1.0) return sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+    const double t = 2.0 - q;
+    return -sigma_ * 0.75 * t * t * inv_h_ / r;
+  }
+
+ private:
+  double h_, inv_h_, sigma_;
+};
+
+// Sum of W over a perfect square lattice of spacing dx around (and including) a particle:
+// the kernel sum of a full neighbourhood, used to turn kernel sums into density ratios.
+double lattice_kernel_sum(const CubicSpline2D& kernel, double dx);
+
+}  // namespace isph

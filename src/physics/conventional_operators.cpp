@@ -1,0 +1,109 @@
+#include "physics/conventional_operators.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isph {
+namespace {
+// The correction is applied where the smallest eigenvalue of M exceeds this: a half-space
+// support (a flat free surface) has 1/2, a quarter space (a corner) about 1/4; a particle with
+// a few neighbours in a line has nearly 0 and would get a wildly amplified gradient.
+constexpr double kMinEigenvalue = 0.2;
+}  // namespace
+
+void ConventionalOperators::laplacian_coefficients(const OperatorContext& ctx, std::vector<double>& c) const {
+  const std::size_t n = ctx.particles.size();
+  const NeighbourList& list = ctx.list;
+  const PairGeometry& pg = ctx.pairs;
+  if (c.size() < list.offset[n]) c.resize(list.index.size());
+  const double vol = ctx.particles.volume();
+  const double eta2 = eta2_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const double r2 = pg.rx[k] * pg.rx[k] + pg.ry[k] * pg.ry[k];
+      c[k] = -2.0 * vol * pg.f[k] * r2 / (r2 + eta2);
+    }
+}
+
+void ConventionalOperators::prepare_gradient(const OperatorContext& ctx) {
+  const std::size_t nf = ctx.particles.n_fluid;
+  const NeighbourList& list = ctx.list;
+  const PairGeometry& pg = ctx.pairs;
+  const double vol = ctx.particles.volume();
+  l_xx_.resize(nf); l_xy_.resize(nf); l_yy_.resize(nf);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    // M = sum_j V_j (r_j - r_i) (x) grad_i W_ij = -sum_j V_j F_ij r_ij (x) r_ij
+    double mxx = 0.0, mxy = 0.0, myy = 0.0;
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const double a = -vol * pg.f[k];
+      mxx += a * pg.rx[k] * pg.rx[k];
+      mxy += a * pg.rx[k] * pg.ry[k];
+      myy += a * pg.ry[k] * pg.ry[k];
+    }
+    const double det = mxx * myy - mxy * mxy;
+    const double half_trace = 0.5 * (mxx + myy);
+    const double lambda_min = half_trace - std::sqrt(std::max(half_trace * half_trace - det, 0.0));
+    if (lambda_min < kMinEigenvalue) {
+      l_xx_[i] = 1.0; l_xy_[i] = 0.0; l_yy_[i] = 1.0;
+    } else {
+      l_xx_[i] = myy / det; l_xy_[i] = -mxy / det; l_yy_[i] = mxx / det;
+    }
+  }
+}
+
+void ConventionalOperators::gradient(const OperatorContext& ctx, const double* f, double* gx, double* gy) const {
+  const std::size_t nf = ctx.particles.n_fluid;
+  const NeighbourList& list = ctx.list;
+  const PairGeometry& pg = ctx.pairs;
+  const double vol = ctx.particles.volume();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    double sx = 0.0, sy = 0.0;
+    const double fi = f[i];
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const double d = (f[list.index[k]] - fi) * pg.f[k];
+      sx += d * pg.rx[k];
+      sy += d * pg.ry[k];
+    }
+    gx[i] = vol * (l_xx_[i] * sx + l_xy_[i] * sy);
+    gy[i] = vol * (l_xy_[i] * sx + l_yy_[i] * sy);
+  }
+}
+
+void ConventionalOperators::divergence(const OperatorContext& ctx, const double* u, const double* v,
+                                       double* div) const {
+  const std::size_t nf = ctx.particles.n_fluid;
+  const NeighbourList& list = ctx.list;
+  const PairGeometry& pg = ctx.pairs;
+  const double vol = ctx.particles.volume();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    double s = 0.0;
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const std::uint32_t j = list.index[k];
+      s += pg.f[k] * ((u[j] - u[i]) * pg.rx[k] + (v[j] - v[i]) * pg.ry[k]);
+    }
+    div[i] = vol * s;
+  }
+}
+
+void ConventionalOperators::laplacian(const OperatorContext& ctx, const std::vector<double>& c,
+                                      const double* u, const double* v, double* lu, double* lv) const {
+  const std::size_t nf = ctx.particles.n_fluid;
+  const NeighbourList& list = ctx.list;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    double su = 0.0, sv = 0.0;
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const std::uint32_t j = list.index[k];
+      su += c[k] * (u[j] - u[i]);
+      sv += c[k] * (v[j] - v[i]);
+    }
+    lu[i] = su;
+    lv[i] = sv;
+  }
+}
+
+}  // namespace isph

@@ -1,0 +1,49 @@
+#pragma once
+// The conventional SPH operators of the projection method, evaluated on fluid particles with all
+// their neighbours (fluid and wall). With V_j = dx^2, r_ij = r_i - r_j, grad_i W_ij = F_ij r_ij:
+//   gradient    grad f_i = L_i sum_j V_j (f_j - f_i) grad_i W_ij,
+//               L_i = (sum_j V_j (r_j - r_i) (x) grad_i W_ij)^-1  (the kernel-gradient correction of
+//               Bonet & Lok 1999, which makes the gradient exact for linear fields even where the
+//               support is truncated, as on the free surface; where the smallest eigenvalue of L_i^-1 is
+//               below 0.2, too few neighbours for a reliable inverse, L_i = I)
+//   divergence  div u_i  = sum_j V_j (u_j - u_i) . grad_i W_ij
+//   Laplacian   lap f_i  = sum_j c_ij (f_j - f_i),  c_ij = -2 V_j F_ij r_ij^2 / (r_ij^2 + eta^2)
+// The Laplacian is the Shao & Lo (2003) / Cummins & Rudman (1999) form for constant density;
+// eta^2 = 0.01 h^2 keeps it finite when two particles meet.
+#include <vector>
+
+#include "core/kernel.hpp"
+#include "core/neighbour_search.hpp"
+#include "core/particles.hpp"
+#include "physics/pair_geometry.hpp"
+
+namespace isph {
+
+struct OperatorContext {
+  const Particles& particles;
+  const NeighbourList& list;
+  const PairGeometry& pairs;
+};
+
+class ConventionalOperators {
+ public:
+  explicit ConventionalOperators(double h) : eta2_(0.01 * h * h) {}
+
+  // Per-pair Laplacian coefficients c_ij (indexed like the neighbour list; >= 0).
+  void laplacian_coefficients(const OperatorContext& ctx, std::vector<double>& c) const;
+  // Computes the gradient correction matrices at the current pair geometry; gradient() uses them.
+  void prepare_gradient(const OperatorContext& ctx);
+  // Gradient of f on fluid particles.
+  void gradient(const OperatorContext& ctx, const double* f, double* gx, double* gy) const;
+  // Divergence of (u, v) on fluid particles.
+  void divergence(const OperatorContext& ctx, const double* u, const double* v, double* div) const;
+  // Laplacian of (u, v) on fluid particles, from coefficients made by laplacian_coefficients.
+  void laplacian(const OperatorContext& ctx, const std::vector<double>& c, const double* u,
+                 const double* v, double* lu, double* lv) const;
+
+ private:
+  double eta2_;
+  std::vector<double> l_xx_, l_xy_, l_yy_;  // symmetric correction matrix per fluid particle
+};
+
+}  // namespace isph

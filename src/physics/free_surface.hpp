@@ -1,0 +1,55 @@
+#pragma once
+// Free-surface detection (the paper's Appendix A, after Zheng et al.): the kernel density ratio
+// plus two quadrant tests, and the hydrostatic reference p_s = rho g z, z being the vertical
+// distance from a fluid particle to its nearest free-surface particle.
+//
+// A particle i is on the free surface if (1) it has no neighbour in its kernel support; or (2) its
+// density ratio is at most 0.9 and either fs_pa = 1 or its neighbours fill at most 2 quadrants in
+// both the axis-aligned and the diagonal partitions; or (3) its density ratio exceeds 0.9,
+// fs_pa = 1 and a quadrant is empty in either partition. fs_pa = 1 where more than one neighbour
+// is a free-surface particle: one of the previous detection, or one whose density ratio is at
+// most 0.9 now (compressed fronts have free-surface particles with high density ratios, which
+// the density test alone would miss).
+#include <cstdint>
+#include <vector>
+
+#include "core/kernel.hpp"
+#include "core/neighbour_search.hpp"
+#include "core/particles.hpp"
+#include "physics/pair_geometry.hpp"
+
+namespace isph {
+
+struct FreeSurfaceParameters {
+  double density_ratio_threshold = 0.9;
+};
+
+class FreeSurfaceDetector {
+ public:
+  explicit FreeSurfaceDetector(FreeSurfaceParameters params = {}) : params_(params) {}
+
+  // Writes particles.density_ratio (fluid) and particles.free_surface (1 = free surface, walls 0).
+  // lattice_sum is the full-neighbourhood kernel sum (lattice_kernel_sum).
+  void detect(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
+              const CubicSpline2D& kernel, double lattice_sum);
+
+ private:
+  FreeSurfaceParameters params_;
+  std::vector<std::uint8_t> candidate_;
+};
+
+// Computes density ratios only (used where the free surface is not re-detected).
+void compute_density_ratio(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
+                           const CubicSpline2D& kernel, double lattice_sum);
+
+// p_s = rho * g * z on fluid particles (0 on free-surface and wall particles), with g = -gravity_y.
+class HydrostaticReference {
+ public:
+  void compute(Particles& particles, double gravity_y);
+
+ private:
+  std::vector<std::uint32_t> surface_, cell_start_, cell_fill_;
+  std::vector<std::uint32_t> cell_of_, sorted_;
+};
+
+}  // namespace isph

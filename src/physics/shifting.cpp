@@ -1,0 +1,65 @@
+#include "physics/shifting.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isph {
+
+ParticleShifting::ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx)
+    : params_(params), h_(kernel.h()), w_dx_(kernel.value(dx)) {}
+
+void ParticleShifting::apply(Particles& P, const NeighbourList& list, const PairGeometry& pg,
+                             const ConventionalOperators& ops, double dt) {
+  if (!params_.enabled) return;
+  const std::size_t nf = P.n_fluid;
+  sx_.resize(nf); sy_.resize(nf); gux_.resize(nf); guy_.resize(nf); gvx_.resize(nf); gvy_.resize(nf);
+  const double vol = P.volume();
+  const double R = params_.tensile, inv_wdx = 1.0 / w_dx_;
+  const double cap = params_.max_shift * P.dx;
+
+  // Velocity gradients at the unshifted positions, for the Taylor correction.
+  const OperatorContext ctx{P, list, pg};
+  ops.gradient(ctx, P.u.data(), gux_.data(), guy_.data());
+  ops.gradient(ctx, P.v.data(), gvx_.data(), gvy_.data());
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    sx_[i] = sy_[i] = 0.0;
+    if (P.free_surface[i]) continue;
+    double cx = 0.0, cy = 0.0, nx = 0.0, ny = 0.0;
+    bool near = false;
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      if (pg.w[k] <= 0.0) continue;
+      const std::uint32_t j = list.index[k];
+      if (j < nf && P.free_surface[j]) near = true;
+      const double q = pg.w[k] * inv_wdx;
+      const double q2 = q * q;
+      const double a = (1.0 + R * q2 * q2) * pg.f[k];
+      cx += a * pg.rx[k]; cy += a * pg.ry[k];
+      nx += pg.f[k] * pg.rx[k]; ny += pg.f[k] * pg.ry[k];
+    }
+    const double speed = std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]);
+    const double D = params_.coefficient * h_ * speed * dt;
+    double dx = -D * vol * cx, dy = -D * vol * cy;
+    if (near) {
+      const double nn = std::sqrt(nx * nx + ny * ny);
+      if (nn > 0.0) {
+        nx /= nn; ny /= nn;
+        const double dn = dx * nx + dy * ny;
+        dx -= dn * nx; dy -= dn * ny;
+      }
+    }
+    const double len = std::sqrt(dx * dx + dy * dy);
+    if (len > cap) { dx *= cap / len; dy *= cap / len; }
+    sx_[i] = dx; sy_[i] = dy;
+  }
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    P.x[i] += sx_[i]; P.y[i] += sy_[i];
+    P.u[i] += sx_[i] * gux_[i] + sy_[i] * guy_[i];
+    P.v[i] += sx_[i] * gvx_[i] + sy_[i] * gvy_[i];
+  }
+}
+
+}  // namespace isph

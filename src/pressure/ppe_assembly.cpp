@@ -1,0 +1,148 @@
+#include "pressure/ppe_assembly.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isph {
+
+void PpeSystem::assemble(const PpeInputs& in) {
+  const Particles& P = in.particles;
+  const NeighbourList& list = in.list;
+  const PairGeometry& pg = in.pairs;
+  const std::size_t n = P.size(), nf = P.n_fluid;
+  const double rho0 = P.density;
+
+  // Which particles are unknowns.
+  row_of_.resize(n);
+  particle_of_.clear();
+  wall_weight_sum_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    bool active;
+    if (i < nf) {
+      active = !P.free_surface[i];
+    } else {
+      double s = 0.0;
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) s += pg.w[k];
+      wall_weight_sum_[i] = s;
+      active = s > 0.0;
+    }
+    row_of_[i] = active ? static_cast<std::uint32_t>(particle_of_.size()) : no_row;
+    if (active) particle_of_.push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t rows = particle_of_.size();
+  a_.rows = rows;
+  a_.row_start.resize(rows + 1);
+  a_.diag.resize(rows);
+  b_.resize(rows);
+  gamma_.assign(nf, 0.0);
+
+  // Row lengths: the diagonal plus every active neighbour inside the kernel support.
+#pragma omp parallel for schedule(static)
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t i = particle_of_[r];
+    std::uint32_t len = 1;
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k)
+      if (pg.w[k] > 0.0 && row_of_[list.index[k]] != no_row) ++len;
+    a_.row_start[r + 1] = len;
+  }
+  a_.row_start[0] = 0;
+  for (std::size_t r = 0; r < rows; ++r) a_.row_start[r + 1] += a_.row_start[r];
+  const std::size_t nnz = a_.row_start[rows];
+  if (a_.col.size() < nnz) { a_.col.resize(nnz + nnz / 4); a_.val.resize(nnz + nnz / 4); }
+
+  const double dt = in.dt, alpha = in.alpha;
+#pragma omp parallel for schedule(static)
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t i = particle_of_[r];
+    std::uint32_t* col = a_.col.data() + a_.row_start[r];
+    double* val = a_.val.data() + a_.row_start[r];
+    std::uint32_t len = 1;
+    col[0] = static_cast<std::uint32_t>(r);
+    double diag = 0.0, rhs = 0.0;
+    if (i < nf) {
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        if (pg.w[k] <= 0.0) continue;
+        const double c = in.laplacian[k];
+        diag += c;
+        const std::uint32_t rj = row_of_[list.index[k]];
+        if (rj != no_row) { col[len] = rj; val[len] = -c; ++len; }
+      }
+      const double gamma = alpha * rho0 * (1.0 - P.density_ratio[i]) / dt + (1.0 - alpha) * rho0 * in.divergence[i];
+      gamma_[i] = gamma;
+      rhs = -gamma / dt;
+    } else {
+      const double inv_s = 1.0 / wall_weight_sum_[i];
+      const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];
+      diag = 1.0;
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        if (pg.w[k] <= 0.0) continue;
+        const double w = pg.w[k] * inv_s;
+        rhs += rho0 * w * (gx * pg.rx[k] + gy * pg.ry[k]);
+        const std::uint32_t rj = row_of_[list.index[k]];
+        if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
+      }
+    }
+    val[0] = diag;
+    b_[r] = rhs;
+    // Sort the row by column (rows are short: insertion sort).
+    for (std::uint32_t a = 1; a < len; ++a) {
+      const std::uint32_t c = col[a];
+      const double v = val[a];
+      std::uint32_t b = a;
+      while (b > 0 && col[b - 1] > c) { col[b] = col[b - 1]; val[b] = val[b - 1]; --b; }
+      col[b] = c; val[b] = v;
+    }
+    a_.diag[r] = static_cast<std::uint32_t>(std::find(col, col + len, static_cast<std::uint32_t>(r)) - col) + a_.row_start[r];
+  }
+
+  // Scale the wall rows (serial sum: the result must not depend on the thread count).
+  double diag_sum = 0.0;
+  std::size_t diag_count = 0;
+  for (std::size_t r = 0; r < rows; ++r)
+    if (particle_of_[r] < nf) { diag_sum += a_.val[a_.diag[r]]; ++diag_count; }
+  const double scale = diag_count > 0 ? diag_sum / double(diag_count) : 1.0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (particle_of_[r] < nf) continue;
+    for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] *= scale;
+    b_[r] *= scale;
+  }
+  pin_floating_groups(nf);
+}
+
+void PpeSystem::pin_floating_groups(std::size_t nf) {
+  const std::size_t rows = a_.rows;
+  constexpr std::uint32_t unvisited = 0xffffffffu;
+  component_.assign(rows, unvisited);
+  floating_.clear();
+  for (std::size_t seed = 0; seed < rows; ++seed) {
+    if (component_[seed] != unvisited) continue;
+    component_[seed] = static_cast<std::uint32_t>(seed);
+    stack_.assign(1, static_cast<std::uint32_t>(seed));
+    members_.clear();
+    bool anchored = false;
+    while (!stack_.empty()) {
+      const std::uint32_t r = stack_.back();
+      stack_.pop_back();
+      members_.push_back(r);
+      double off = 0.0;
+      for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) {
+        if (k == a_.diag[r]) continue;
+        off += std::abs(a_.val[k]);
+        const std::uint32_t q = a_.col[k];
+        if (component_[q] == unvisited) { component_[q] = static_cast<std::uint32_t>(seed); stack_.push_back(q); }
+      }
+      if (a_.val[a_.diag[r]] > off * (1.0 + 1e-9)) anchored = true;
+    }
+    if (anchored) continue;
+    for (std::uint32_t r : members_) {
+      if (particle_of_[r] >= nf) continue;
+      for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] = 0.0;
+      a_.val[a_.diag[r]] = 1.0;
+      b_[r] = 0.0;
+      floating_.push_back(particle_of_[r]);
+    }
+  }
+}
+
+}  // namespace isph

@@ -1,0 +1,64 @@
+#pragma once
+// Assembly of the pressure Poisson equation, Eq. (9) of the paper, with the wall pressure of
+// Eq. (20) as extra rows of the same system (solved implicitly with the fluid pressure):
+//   interior fluid i:   -sum_j c_ij (p_j - p_i) = -gamma_i / dt,
+//        gamma_i = alpha rho0 (1 - rho*_i/rho0) / dt + (1 - alpha) rho0 div u*_i
+//   free-surface fluid: p_i = 0 (Dirichlet; not an unknown)
+//   wall particle w with fluid neighbours f:
+//        p_w - sum_f W_wf p_f / sum_f W_wf = rho0 (g - a_w) . sum_f (r_w - r_f) W_wf / sum_f W_wf
+//   wall particle without fluid neighbours: p_w = 0 (not an unknown)
+// Wall rows are scaled by the mean fluid diagonal so that both kinds of rows weigh alike in the
+// residual norm.
+//
+// A group of unknowns that no Dirichlet value reaches (a droplet of particles that the free-surface
+// test calls interior, resting on a wall) makes the system singular. Such groups are found each
+// step (no row of the group is strictly diagonally dominant); their fluid particles get p = 0 like
+// free-surface particles and are reported by floating_particles().
+#include <cstdint>
+#include <vector>
+
+#include "core/neighbour_search.hpp"
+#include "core/particles.hpp"
+#include "physics/pair_geometry.hpp"
+#include "pressure/sparse_matrix.hpp"
+
+namespace isph {
+
+struct PpeInputs {
+  const Particles& particles;  // free_surface and density_ratio valid at the current positions
+  const NeighbourList& list;
+  const PairGeometry& pairs;
+  const std::vector<double>& laplacian;  // per-pair Laplacian coefficients c_ij
+  const double* divergence;              // div u* on fluid particles
+  double dt;
+  double alpha;
+  double gravity_x, gravity_y;
+};
+
+class PpeSystem {
+ public:
+  static constexpr std::uint32_t no_row = 0xffffffffu;
+
+  void assemble(const PpeInputs& in);
+
+  const CsrMatrix& matrix() const { return a_; }
+  const std::vector<double>& rhs() const { return b_; }
+  std::size_t unknowns() const { return a_.rows; }
+  // Row of particle i, or no_row where the pressure is prescribed zero.
+  std::uint32_t row_of(std::size_t i) const { return row_of_[i]; }
+  std::uint32_t particle_of(std::size_t row) const { return particle_of_[row]; }
+  // Source term gamma on fluid particles (0 on free-surface particles), Eq. (9).
+  const std::vector<double>& gamma() const { return gamma_; }
+  // Fluid particles whose pressure no Dirichlet condition reached (set to zero, see above).
+  const std::vector<std::uint32_t>& floating_particles() const { return floating_; }
+
+ private:
+  CsrMatrix a_;
+  std::vector<double> b_, gamma_;
+  std::vector<std::uint32_t> row_of_, particle_of_;
+  std::vector<double> wall_weight_sum_;
+  std::vector<std::uint32_t> floating_, component_, stack_, members_;
+  void pin_floating_groups(std::size_t n_fluid);
+};
+
+}  // namespace isph

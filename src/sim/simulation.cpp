@@ -1,0 +1,204 @@
+#include "sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace isph {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+PpeSolverParameters ppe_parameters(const CaseConfig& c) {
+  PpeSolverParameters p;
+  p.kind = parse_linear_solver(c.linear_solver);
+  p.tolerance = c.tolerance;
+  p.max_iterations = c.max_iterations;
+  return p;
+}
+
+ShiftingParameters shifting_parameters(const CaseConfig& c) {
+  ShiftingParameters s;
+  s.enabled = c.shifting;
+  s.coefficient = c.shifting_coefficient;
+  return s;
+}
+
+}  // namespace
+
+Simulation::Simulation(const CaseConfig& config)
+    : config_(config),
+      tank_(build_dam_break(config, particles_)),
+      kernel_(config.h_over_dx * config.dx),
+      dt_(config.time_step()),
+      gravity_y_(-config.gravity),
+      lattice_sum_(lattice_kernel_sum(kernel_, config.dx)),
+      skin_(0.5 * config.dx),
+      search_(tank_.grid(), kernel_.support() + skin_),
+      ops_(kernel_.h()),
+      ppe_(ppe_parameters(config)),
+      shifting_(shifting_parameters(config), kernel_, config.dx),
+      faces_(tank_.faces()) {
+  // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
+  compute_pairs(true);
+  detector_.detect(particles_, list_, pairs_, kernel_, lattice_sum_);
+  hydrostatic_.compute(particles_, gravity_y_);
+  for (std::size_t i = 0; i < particles_.n_fluid; ++i) particles_.p[i] = particles_.p_s[i];
+}
+
+void Simulation::ensure_neighbours(bool allow_reorder) {
+  const Particles& P = particles_;
+  const std::size_t n = P.size();
+  bool rebuild = force_rebuild_ || x_build_.size() != n;
+  if (!rebuild) {
+    const double limit2 = 0.25 * skin_ * skin_;
+    for (std::size_t i = 0; i < n && !rebuild; ++i) {
+      const double dx = P.x[i] - x_build_[i], dy = P.y[i] - y_build_[i];
+      rebuild = dx * dx + dy * dy > limit2;
+    }
+  }
+  if (!rebuild) return;
+  search_.bin(particles_);
+  if (allow_reorder && clock_.step - clock_.last_reorder_step >= reorder_interval) {
+    search_.fluid_cell_order(particles_.n_fluid, order_);
+    particles_.permute_fluid(order_, scratch_d_, scratch_i_, scratch_u8_);
+    clock_.last_reorder_step = clock_.step;
+    search_.bin(particles_);
+  }
+  search_.build(particles_, kernel_.support() + skin_, list_);
+  x_build_ = P.x;
+  y_build_ = P.y;
+  force_rebuild_ = false;
+}
+
+void Simulation::compute_pairs(bool allow_reorder) {
+  auto t0 = clock_type::now();
+  ensure_neighbours(allow_reorder);
+  timings_.neighbours += seconds_since(t0);
+  t0 = clock_type::now();
+  pairs_.compute(particles_, list_, kernel_);
+  timings_.operators += seconds_since(t0);
+}
+
+const NeighbourSearch& Simulation::search_at_current_positions() {
+  search_.bin(particles_);
+  return search_;
+}
+
+void Simulation::restore(const Particles& particles, const SimulationClock& clock) {
+  particles_ = particles;
+  clock_ = clock;
+  force_rebuild_ = true;
+}
+
+StepReport Simulation::step() {
+  Particles& P = particles_;
+  const std::size_t n = P.size(), nf = P.n_fluid;
+  const double dt = dt_, nu = config_.viscosity, gy = gravity_y_;
+  StepReport report;
+  for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_, &lu_, &lv_, &div_, &gx_, &gy_}) a->resize(n);
+  const OperatorContext ctx{P, list_, pairs_};
+
+  // 1. Predictor at r_n.
+  compute_pairs(true);
+  auto t0 = clock_type::now();
+  if (nu > 0.0) {
+    ops_.laplacian_coefficients(ctx, lap_);
+    ops_.laplacian(ctx, lap_, P.u.data(), P.v.data(), lu_.data(), lv_.data());
+  } else {
+    std::fill(lu_.begin(), lu_.end(), 0.0);
+    std::fill(lv_.begin(), lv_.end(), 0.0);
+  }
+  timings_.operators += seconds_since(t0);
+  t0 = clock_type::now();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    xn_[i] = P.x[i]; yn_[i] = P.y[i]; un_[i] = P.u[i]; vn_[i] = P.v[i];
+    us_[i] = P.u[i] + nu * lu_[i] * dt;
+    vs_[i] = P.v[i] + (gy + nu * lv_[i]) * dt;
+    P.x[i] += us_[i] * dt;
+    P.y[i] += vs_[i] * dt;
+  }
+  // Wall particles carry the intermediate velocity that the projection turns into the wall
+  // velocity: u*_w = U_w + (g - a_w) dt, since their pressure gradient (Eq. 20) is rho (g - a_w).
+  // The divergence of u* then sees the wall without a spurious source (still water stays still).
+  for (std::size_t i = nf; i < n; ++i) {
+    us_[i] = P.u[i] + (0.0 - P.ax[i]) * dt;
+    vs_[i] = P.v[i] + (gy - P.ay[i]) * dt;
+  }
+  timings_.rest += seconds_since(t0);
+
+  // 2. Pressure at r*.
+  compute_pairs(false);
+  t0 = clock_type::now();
+  detector_.detect(P, list_, pairs_, kernel_, lattice_sum_);
+  hydrostatic_.compute(P, gy);
+  ops_.laplacian_coefficients(ctx, lap_);
+  ops_.prepare_gradient(ctx);
+  ops_.divergence(ctx, us_.data(), vs_.data(), div_.data());
+  timings_.operators += seconds_since(t0);
+  const PpeInputs in{P, list_, pairs_, lap_, div_.data(), dt, config_.alpha, 0.0, gy};
+  const PpeSolveReport solve = ppe_.solve(in, P);
+  timings_.assembly += solve.assembly_seconds;
+  timings_.solve += solve.solve_seconds;
+  for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
+  report.ppe_iterations = solve.stats.iterations;
+  report.ppe_residual = solve.stats.relative_residual;
+  report.ppe_converged = solve.stats.converged;
+  t0 = clock_type::now();
+  ops_.gradient(ctx, P.p.data(), gx_.data(), gy_.data());
+  timings_.operators += seconds_since(t0);
+  t0 = clock_type::now();
+  const double inv_rho = 1.0 / P.density;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    P.u[i] = us_[i] - dt * inv_rho * gx_[i];
+    P.v[i] = vs_[i] - dt * inv_rho * gy_[i];
+    P.x[i] = xn_[i] + 0.5 * (un_[i] + P.u[i]) * dt;
+    P.y[i] = yn_[i] + 0.5 * (vn_[i] + P.v[i]) * dt;
+  }
+  report.wall_contacts = enforce_wall_contact(P, faces_);
+  timings_.rest += seconds_since(t0);
+
+  // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
+  compute_pairs(false);
+  t0 = clock_type::now();
+  compute_density_ratio(P, list_, pairs_, kernel_, lattice_sum_);
+  ops_.prepare_gradient(ctx);
+  shifting_.apply(P, list_, pairs_, ops_, dt);
+  timings_.operators += seconds_since(t0);
+
+  t0 = clock_type::now();
+  ++clock_.step;
+  double vmax2 = 0.0;
+  std::size_t crossings = 0;
+  const double L = tank_.length, H = tank_.height;
+  for (std::size_t i = 0; i < nf; ++i) {
+    vmax2 = std::max(vmax2, P.u[i] * P.u[i] + P.v[i] * P.v[i]);
+    const bool below_top = P.y[i] < H;
+    if (P.y[i] < 0.0 || (below_top && (P.x[i] < 0.0 || P.x[i] > L))) ++crossings;
+  }
+  report.max_speed = std::sqrt(vmax2);
+  report.wall_crossings = crossings;
+  timings_.rest += seconds_since(t0);
+  return report;
+}
+
+std::optional<std::string> Simulation::check_state() const {
+  const Particles& P = particles_;
+  const GridBounds d = tank_.domain();
+  for (std::size_t i = 0; i < P.n_fluid; ++i) {
+    if (!std::isfinite(P.x[i]) || !std::isfinite(P.y[i]) || !std::isfinite(P.u[i]) ||
+        !std::isfinite(P.v[i]) || !std::isfinite(P.p[i]))
+      return fmt::format("fluid particle {} has a non-finite position, velocity or pressure", P.id[i]);
+    if (P.x[i] < d.xmin || P.x[i] > d.xmax || P.y[i] < d.ymin || P.y[i] > d.ymax)
+      return fmt::format("fluid particle {} left the domain at ({:.4g}, {:.4g}) m", P.id[i], P.x[i], P.y[i]);
+  }
+  return std::nullopt;
+}
+
+}  // namespace isph

@@ -1,0 +1,107 @@
+#pragma once
+// The projection-method ISPH time loop (the paper's Eqs. 6-12):
+//   1. predictor at r_n:   u* = u_n + (g + nu lap u_n) dt,  r* = r_n + u* dt
+//   2. at r*: free surface (Appendix A), p_s, PPE (Eq. 9) with wall rows (Eq. 20), correction
+//              u_{n+1} = u* - dt/rho grad p,  r_{n+1} = r_n + (u_n + u_{n+1}) dt / 2
+//   3. at r_{n+1}: particle shifting.
+// Neighbour lists are built with a skin and rebuilt when a particle has moved half the skin;
+// fluid particles are reordered by cell every `reorder_interval` steps.
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cases/case_config.hpp"
+#include "cases/tank_builder.hpp"
+#include "core/kernel.hpp"
+#include "core/neighbour_search.hpp"
+#include "core/particles.hpp"
+#include "physics/conventional_operators.hpp"
+#include "physics/free_surface.hpp"
+#include "physics/pair_geometry.hpp"
+#include "physics/shifting.hpp"
+#include "physics/wall_contact.hpp"
+#include "pressure/ppe_solver.hpp"
+
+namespace isph {
+
+struct StepTimings {
+  double neighbours = 0, operators = 0, assembly = 0, solve = 0, rest = 0;
+  double total() const { return neighbours + operators + assembly + solve + rest; }
+};
+
+struct StepReport {
+  int ppe_iterations = 0;
+  double ppe_residual = 0.0;
+  bool ppe_converged = true;
+  double max_speed = 0.0;
+  std::size_t wall_crossings = 0;  // fluid particles found inside a wall after this step
+  std::size_t wall_contacts = 0;   // fluid particles whose velocity the wall condition corrected
+};
+
+// What a checkpoint must hold besides the particles to continue bit for bit.
+struct SimulationClock {
+  std::int64_t step = 0;
+  std::int64_t last_reorder_step = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const CaseConfig& config);
+
+  StepReport step();
+  // A reason if the state is no longer valid (NaN, a particle outside the domain).
+  std::optional<std::string> check_state() const;
+
+  double time() const { return static_cast<double>(clock_.step) * dt_; }
+  double dt() const { return dt_; }
+  std::int64_t step_index() const { return clock_.step; }
+  const Particles& particles() const { return particles_; }
+  const TankGeometry& tank() const { return tank_; }
+  const CubicSpline2D& kernel() const { return kernel_; }
+  double lattice_sum() const { return lattice_sum_; }
+  double gravity_y() const { return gravity_y_; }
+  const StepTimings& timings() const { return timings_; }
+  const PpeSolver& ppe() const { return ppe_; }
+
+  // Bins the particles at their current positions for point queries (probes). Changes no state.
+  const NeighbourSearch& search_at_current_positions();
+
+  // Checkpoint support: the full state, and a way to put it back.
+  const SimulationClock& clock() const { return clock_; }
+  void restore(const Particles& particles, const SimulationClock& clock);
+  // The next step rebuilds its neighbour lists (called where a checkpoint is written).
+  void force_neighbour_rebuild() { force_rebuild_ = true; }
+
+ private:
+  void ensure_neighbours(bool allow_reorder);
+  void compute_pairs(bool allow_reorder);
+
+  CaseConfig config_;
+  Particles particles_;
+  TankGeometry tank_;
+  CubicSpline2D kernel_;
+  double dt_, gravity_y_, lattice_sum_, skin_;
+  NeighbourSearch search_;
+  NeighbourList list_;
+  PairGeometry pairs_;
+  ConventionalOperators ops_;
+  FreeSurfaceDetector detector_;
+  HydrostaticReference hydrostatic_;
+  PpeSolver ppe_;
+  ParticleShifting shifting_;
+  std::vector<WallFace> faces_;
+  SimulationClock clock_;
+  StepTimings timings_;
+  bool force_rebuild_ = true;
+  static constexpr std::int64_t reorder_interval = 25;
+
+  // Scratch, reused every step.
+  std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
+  std::vector<double> scratch_d_;
+  std::vector<std::int64_t> scratch_i_;
+  std::vector<std::uint8_t> scratch_u8_;
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace isph
