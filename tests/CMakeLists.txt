@@ -1,1 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(isph_unit_tests
+  test_kernel.cpp
+  test_neighbours.cpp
+  test_case_config.cpp
+)
+target_link_libraries(isph_unit_tests PRIVATE isph_core GTest::gtest_main)
+gtest_discover_tests(isph_unit_tests)
+
+add_executable(isph_physics_tests
+  test_still_water.cpp
+  test_dam_break.cpp
+)
+target_link_libraries(isph_physics_tests PRIVATE isph_core GTest::gtest_main)
+target_compile_definitions(isph_physics_tests PRIVATE
+  ISPH_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/../shared/reference"
+  ISPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
+gtest_discover_tests(isph_physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
+add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_resume.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
+set_tests_properties(cli_resume PROPERTIES TIMEOUT 600)

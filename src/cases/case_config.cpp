@@ -46,6 +46,7 @@ const KeySpec kSchema[] = {
     {"solver", "tolerance", Type::number, false},
     {"solver", "max_iterations", Type::integer, false},
     {"solver", "alpha", Type::number, false},
+    {"solver", "clamp_negative_pressure", Type::boolean, false},
     {"solver", "shifting", Type::boolean, false},
     {"solver", "shifting_coefficient", Type::number, false},
 };
@@ -254,6 +255,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source, const 
   r.get(root, "solver", "tolerance", c.tolerance);
   r.get(root, "solver", "max_iterations", c.max_iterations);
   r.get(root, "solver", "alpha", c.alpha);
+  r.get(root, "solver", "clamp_negative_pressure", c.clamp_negative_pressure);
   r.get(root, "solver", "shifting", c.shifting);
   r.get(root, "solver", "shifting_coefficient", c.shifting_coefficient);
   if (c.name.empty()) c.name = source;

@@ -49,6 +49,7 @@ struct CaseConfig {
   double tolerance = 1e-6;
   int max_iterations = 2000;
   double alpha = 0.01;
+  bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;
   // [[probes]]

@@ -19,8 +19,10 @@ struct PpeSolverParameters {
   LinearSolverKind kind = LinearSolverKind::bicgstab_ilu0;
   double tolerance = 1e-6;
   int max_iterations = 2000;
-  // Negative pressures are set to zero after the solve: a free-surface flow of water cannot
-  // sustain tension, and tension in particle methods drives the tensile instability.
+  // Negative pressures set to zero after the solve ([solver] clamp_negative_pressure): water in
+  // a free-surface flow sustains no tension, and without the clamp Eq. (20) extrapolates tension
+  // into the walls under thin dam-break fronts, which then eject particles. The clamp upsets the
+  // balance of still water near the surface, so still-water runs switch it off (README).
   bool clamp_negative = true;
 };
 

@@ -18,6 +18,7 @@ PpeSolverParameters ppe_parameters(const CaseConfig& c) {
   p.kind = parse_linear_solver(c.linear_solver);
   p.tolerance = c.tolerance;
   p.max_iterations = c.max_iterations;
+  p.clamp_negative = c.clamp_negative_pressure;
   return p;
 }
 

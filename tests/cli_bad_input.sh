@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Each bad input gives exit code 2, a message naming the problem, and no output directory.
+set -u
+isph=$1; cases=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+base="$cases/dam_break_martin_moyce.toml"
+failures=0
+expect() {  # expect NAME PATTERN ARGS...
+  local name=$1 pattern=$2; shift 2
+  "$isph" run "$@" --out "$work/out_$name" > "$work/$name.log" 2>&1
+  local rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2"; failures=$((failures+1)); fi
+  if ! grep -q -- "$pattern" "$work/$name.log"; then echo "FAIL $name: message lacks '$pattern':"; cat "$work/$name.log"; failures=$((failures+1)); fi
+  if [ -e "$work/out_$name" ]; then echo "FAIL $name: output directory written"; failures=$((failures+1)); fi
+  [ $rc -eq 2 ] && echo "ok   $name: $(head -n1 "$work/$name.log")"
+}
+printf '[case\nkind = "dam_break"\n' > "$work/malformed.toml"
+sed 's/^tank_height/tank_hieght/' "$base" > "$work/misspelt.toml"
+sed 's/^dx = .*/dx = "fine"/' "$base" > "$work/wrongtype.toml"
+expect malformed "malformed TOML" "$work/malformed.toml"
+expect misspelt "geometry.tank_hieght" "$work/misspelt.toml"
+expect wrong_type "resolution.dx: must be a number" "$work/wrongtype.toml"
+expect negative_dx "resolution.dx: must be positive" "$base" --set resolution.dx=-0.004
+expect zero_dx "resolution.dx: must be positive" "$base" --set resolution.dx=0
+expect column_too_wide "does not fit the tank" "$base" --set geometry.column_width=0.8
+expect column_too_high "does not fit the tank" "$base" --set geometry.column_height=0.5
+expect too_many_particles "max_particles" "$base" --set resolution.dx=0.00002
+expect unknown_set_key "unknown key" "$base" --set solver.sheme=cq
+expect missing_file "cannot open" "$work/no_such_case.toml"
+expect resume_without_checkpoint "no checkpoint" "$base" --resume
+if [ $failures -ne 0 ]; then echo "$failures failures"; exit 1; fi
+echo "all bad inputs rejected with exit code 2"

@@ -1,0 +1,72 @@
+// Case files: values are read, and each kind of bad input is reported naming the key and line.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cases/case_config.hpp"
+
+namespace {
+
+const std::string kCase = R"([case]
+kind = "dam_break"
+[geometry]
+tank_length = 1.0
+tank_height = 0.5
+column_width = 0.3
+column_height = 0.2
+[resolution]
+dx = 0.01
+[time]
+end = 0.5
+[[probes]]
+name = "p1"
+kind = "pressure"
+x = 1.0
+y = 0.01
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    isph::parse_case(text, "case.toml", overrides);
+  } catch (const isph::CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(CaseConfig, ReadsValuesAndDefaults) {
+  const isph::CaseConfig c = isph::parse_case(kCase, "case.toml");
+  EXPECT_EQ(c.kind, "dam_break");
+  EXPECT_DOUBLE_EQ(c.dx, 0.01);
+  EXPECT_DOUBLE_EQ(c.time_step(), 0.001);  // dt = 0.1 dx
+  EXPECT_DOUBLE_EQ(c.alpha, 0.01);
+  EXPECT_EQ(c.wall_layers(), 3);  // 2h = 2.6 dx
+  ASSERT_EQ(c.probes.size(), 1u);
+  EXPECT_EQ(c.probes[0].name, "p1");
+}
+
+TEST(CaseConfig, OverridesApply) {
+  const isph::CaseConfig c = isph::parse_case(kCase, "case.toml", {"resolution.dx=0.02", "solver.linear_solver=bicgstab_jacobi"});
+  EXPECT_DOUBLE_EQ(c.dx, 0.02);
+  EXPECT_EQ(c.linear_solver, "bicgstab_jacobi");
+}
+
+TEST(CaseConfig, MisspeltKeyIsNamedWithItsLineAndASuggestion) {
+  std::string text = kCase;
+  text.replace(text.find("tank_height"), 11, "tank_hieght");
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("geometry.tank_hieght"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.toml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'tank_height'"), std::string::npos) << e;
+}
+
+TEST(CaseConfig, BadValuesAreNamed) {
+  EXPECT_NE(error_of(kCase, {"resolution.dx=-0.01"}).find("resolution.dx"), std::string::npos);
+  EXPECT_NE(error_of(kCase, {"resolution.dx=\"fine\""}).find("must be a number"), std::string::npos);
+  EXPECT_NE(error_of(kCase, {"geometry.column_width=2.0"}).find("does not fit"), std::string::npos);
+  EXPECT_NE(error_of(kCase, {"resolution.dx=0.00001"}).find("max_particles"), std::string::npos);
+  EXPECT_NE(error_of(kCase, {"solver.sheme=\"cq\""}).find("unknown key"), std::string::npos);
+  EXPECT_NE(error_of("[case\nkind = 1").find("malformed TOML"), std::string::npos);
+}

@@ -1,0 +1,44 @@
+// Dam break of a column twice as high as wide against the surge-front measurements of Martin &
+// Moyce (1952), and volume conservation through it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics_helpers.hpp"
+#include "sim/observers.hpp"
+#include "sim/simulation.hpp"
+
+TEST(DamBreak, SurgeFrontFollowsMartinMoyce) {
+  const double a = 0.1, dx = a / 25.0, g = 9.81;
+  auto exp = isph::test::read_two_columns(ISPH_REFERENCE_DIR "/martin_moyce1952/front_n2_a2.25in.csv");
+  const auto exp2 = isph::test::read_two_columns(ISPH_REFERENCE_DIR "/martin_moyce1952/front_n2_a1.125in.csv");
+  exp.insert(exp.end(), exp2.begin(), exp2.end());
+  ASSERT_GT(exp.size(), 10u);
+
+  const double t_end = 3.05 / std::sqrt(2.0 * g / a);
+  isph::Simulation sim(isph::test::dam_break_config(5.0 * a, 3.0 * a, a, 2.0 * a, dx, t_end));
+  const double v0 = isph::compute_diagnostics(sim, {}).volume;
+  std::vector<std::pair<double, double>> front;  // (t sqrt(2g/a), x/a)
+  double volume_error = 0.0;
+  while (sim.time() < t_end) {
+    const isph::StepReport r = sim.step();
+    ASSERT_FALSE(sim.check_state().has_value()) << *sim.check_state();
+    ASSERT_EQ(r.wall_crossings, 0u);
+    const isph::Diagnostics d = isph::compute_diagnostics(sim, r);
+    front.emplace_back(sim.time() * std::sqrt(2.0 * g / a), d.front_x / a);
+    volume_error = std::max(volume_error, std::abs(d.volume / v0 - 1.0));
+  }
+  int compared = 0;
+  for (const auto& [T, x_exp] : exp) {
+    if (T < 1.0 || T > 3.0) continue;
+    const auto it = std::min_element(front.begin(), front.end(), [&](auto& p, auto& q) {
+      return std::abs(p.first - T) < std::abs(q.first - T);
+    });
+    // Numerical fronts lead this experiment, whose gate did not open instantly: within 20 %.
+    EXPECT_NEAR(it->second, x_exp, 0.20 * x_exp) << "t sqrt(2g/a) = " << T;
+    ++compared;
+  }
+  EXPECT_GE(compared, 4);
+  EXPECT_LT(volume_error, 0.01);
+}

@@ -1,0 +1,55 @@
+// The cubic B-spline kernel: it integrates to one, its gradient is the derivative of its value,
+// and on a lattice its discrete moments are those of the continuous kernel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/kernel.hpp"
+
+using isph::CubicSpline2D;
+
+TEST(Kernel, IntegratesToOne) {
+  const CubicSpline2D k(0.013);
+  // Midpoint rule in polar coordinates: integral of W over the plane = 2 pi int_0^2h W(r) r dr.
+  const int n = 20000;
+  const double dr = k.support() / n;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double r = (i + 0.5) * dr;
+    sum += k.value(r) * r * dr;
+  }
+  EXPECT_NEAR(2.0 * M_PI * sum, 1.0, 1e-8);
+}
+
+TEST(Kernel, GradientIsTheDerivative) {
+  const CubicSpline2D k(1.0);
+  for (double r : {0.1, 0.5, 0.99, 1.01, 1.5, 1.9}) {
+    const double e = 1e-6;
+    const double dwdr = (k.value(r + e) - k.value(r - e)) / (2 * e);
+    EXPECT_NEAR(k.gradient_factor(r) * r, dwdr, 1e-7) << "r = " << r;
+  }
+  EXPECT_EQ(k.value(2.0), 0.0);
+  EXPECT_EQ(k.gradient_factor(2.0), 0.0);
+  EXPECT_TRUE(std::isfinite(k.gradient_factor(1e-12)));
+}
+
+TEST(Kernel, LatticeMomentsMatchTheContinuum) {
+  // On a square lattice with h = 1.3 dx: sum_j V W_ij = 1 (partition of unity) and
+  // sum_j V (r_j - r_i) (x) grad_i W_ij = I (what a consistent gradient needs), to within the
+  // quadrature error of the lattice (about 1 % for h/dx = 1.3).
+  const double dx = 0.01;
+  const CubicSpline2D k(1.3 * dx);
+  EXPECT_NEAR(isph::lattice_kernel_sum(k, dx) * dx * dx, 1.0, 5e-3);
+  double mxx = 0.0, mxy = 0.0, myy = 0.0;
+  for (int a = -4; a <= 4; ++a)
+    for (int b = -4; b <= 4; ++b) {
+      const double rx = -a * dx, ry = -b * dx;  // r_i - r_j with r_i at the origin
+      const double f = k.gradient_factor(std::hypot(rx, ry));
+      mxx += -dx * dx * f * rx * rx;
+      mxy += -dx * dx * f * rx * ry;
+      myy += -dx * dx * f * ry * ry;
+    }
+  EXPECT_NEAR(mxx, 1.0, 1.5e-2);
+  EXPECT_NEAR(myy, 1.0, 1.5e-2);
+  EXPECT_NEAR(mxy, 0.0, 1e-12);
+}
