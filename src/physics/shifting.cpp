@@ -8,19 +8,13 @@ namespace isph {
 ParticleShifting::ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx)
     : params_(params), h_(kernel.h()), w_dx_(kernel.value(dx)) {}
 
-void ParticleShifting::apply(Particles& P, const NeighbourList& list, const PairGeometry& pg,
-                             const ConventionalOperators& ops, double dt) {
+void ParticleShifting::apply(Particles& P, const NeighbourList& list, const PairGeometry& pg, double dt) {
   if (!params_.enabled) return;
   const std::size_t nf = P.n_fluid;
-  sx_.resize(nf); sy_.resize(nf); gux_.resize(nf); guy_.resize(nf); gvx_.resize(nf); gvy_.resize(nf);
+  sx_.resize(nf); sy_.resize(nf);
   const double vol = P.volume();
   const double R = params_.tensile, inv_wdx = 1.0 / w_dx_;
   const double cap = params_.max_shift * P.dx;
-
-  // Velocity gradients at the unshifted positions, for the Taylor correction.
-  const OperatorContext ctx{P, list, pg};
-  ops.gradient(ctx, P.u.data(), gux_.data(), guy_.data());
-  ops.gradient(ctx, P.v.data(), gvx_.data(), gvy_.data());
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
@@ -57,8 +51,6 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     P.x[i] += sx_[i]; P.y[i] += sy_[i];
-    P.u[i] += sx_[i] * gux_[i] + sy_[i] * guy_[i];
-    P.v[i] += sx_[i] * gvx_[i] + sy_[i] * gvy_[i];
   }
 }
 

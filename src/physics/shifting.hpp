@@ -5,12 +5,16 @@
 // particles are not shifted (their kernel support is truncated, so grad C is dominated by the
 // missing neighbours; shifting them along the surface with a noisy velocity gradient injected
 // energy in thin dam-break fronts); on their neighbours the component normal to the surface is
-// removed (the normal is the direction of -sum_j V_j grad_i W_ij). Velocities are corrected to the new position by a
-// first-order Taylor expansion. The shift is capped at max_shift * dx.
+// removed (the normal is the direction of -sum_j V_j grad_i W_ij). The shift is capped at
+// max_shift * dx. Velocities are not re-interpolated to the shifted positions: the first-order
+// Taylor correction of Lind et al. was tried and injected energy at dam-break impacts (the
+// Lobovsky run at H/dx = 30 blew up with it and completes without it).
 #include <vector>
 
 #include "core/kernel.hpp"
-#include "physics/conventional_operators.hpp"
+#include "core/neighbour_search.hpp"
+#include "core/particles.hpp"
+#include "physics/pair_geometry.hpp"
 
 namespace isph {
 
@@ -26,13 +30,12 @@ class ParticleShifting {
   ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx);
 
   // Shifts fluid particles of ctx.particles (positions and velocities are modified in place).
-  void apply(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
-             const ConventionalOperators& ops, double dt);
+  void apply(Particles& particles, const NeighbourList& list, const PairGeometry& pairs, double dt);
 
  private:
   ShiftingParameters params_;
   double h_, w_dx_;
-  std::vector<double> sx_, sy_, gux_, guy_, gvx_, gvy_;
+  std::vector<double> sx_, sy_;
 };
 
 }  // namespace isph

@@ -169,8 +169,7 @@ StepReport Simulation::step() {
   compute_pairs(false);
   t0 = clock_type::now();
   compute_density_ratio(P, list_, pairs_, kernel_, lattice_sum_);
-  ops_.prepare_gradient(ctx);
-  shifting_.apply(P, list_, pairs_, ops_, dt);
+  shifting_.apply(P, list_, pairs_, dt);
   timings_.operators += seconds_since(t0);
 
   t0 = clock_type::now();
