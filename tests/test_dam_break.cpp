@@ -42,3 +42,28 @@ TEST(DamBreak, SurgeFrontFollowsMartinMoyce) {
   EXPECT_GE(compared, 4);
   EXPECT_LT(volume_error, 0.01);
 }
+
+TEST(DamBreak, LobovskyImpactTimeAndVolume) {
+  // Lobovsky et al. (2014), H = 300 mm, H/dx = 30: sensor 1 (right wall, y = 3 mm) is hit at
+  // t sqrt(g/H) = 2.43-2.46 in the experiment; accepted window 2.3-2.6. Volume within 1 %.
+  const double H = 0.3, g = 9.81;
+  isph::CaseConfig c = isph::load_case(ISPH_CASES_DIR "/dam_break_lobovsky_h300.toml", {"resolution.dx=0.01"});
+  const double t_end = 3.0 * std::sqrt(H / g);
+  isph::Simulation sim(c);
+  const double v0 = isph::compute_diagnostics(sim, {}).volume;
+  double impact = -1.0, volume_error = 0.0;
+  const isph::ProbeConfig& sensor1 = c.probes.at(0);
+  ASSERT_EQ(sensor1.name, "sensor1");
+  while (sim.time() < t_end) {
+    const isph::StepReport r = sim.step();
+    ASSERT_FALSE(sim.check_state().has_value()) << *sim.check_state();
+    ASSERT_EQ(r.wall_crossings, 0u);
+    const isph::NeighbourSearch& search = sim.search_at_current_positions();
+    const double p = isph::sample_pressure(sim.particles(), search, sim.kernel(), sensor1.x, sensor1.y);
+    if (impact < 0.0 && p > 0.2 * c.density * g * H) impact = sim.time() * std::sqrt(g / H);
+    volume_error = std::max(volume_error, std::abs(isph::compute_diagnostics(sim, r).volume / v0 - 1.0));
+  }
+  EXPECT_GE(impact, 2.3);
+  EXPECT_LE(impact, 2.6);
+  EXPECT_LT(volume_error, 0.01);
+}
