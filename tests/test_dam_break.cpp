@@ -14,7 +14,7 @@ TEST(DamBreak, SurgeFrontFollowsMartinMoyce) {
   auto exp = isph::test::read_two_columns(ISPH_REFERENCE_DIR "/martin_moyce1952/front_n2_a2.25in.csv");
   const auto exp2 = isph::test::read_two_columns(ISPH_REFERENCE_DIR "/martin_moyce1952/front_n2_a1.125in.csv");
   exp.insert(exp.end(), exp2.begin(), exp2.end());
-  ASSERT_GT(exp.size(), 10u);
+  ASSERT_GT(exp.size(), 10u) << "reference data missing: " ISPH_REFERENCE_DIR " (the shared/ folder beside the repository)";
 
   const double t_end = 3.05 / std::sqrt(2.0 * g / a);
   isph::Simulation sim(isph::test::dam_break_config(5.0 * a, 3.0 * a, a, 2.0 * a, dx, t_end));
