@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -258,7 +259,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source, const 
   r.get(root, "solver", "clamp_negative_pressure", c.clamp_negative_pressure);
   r.get(root, "solver", "shifting", c.shifting);
   r.get(root, "solver", "shifting_coefficient", c.shifting_coefficient);
-  if (c.name.empty()) c.name = source;
+  if (c.name.empty()) c.name = std::filesystem::path(source).stem().string();
 
   // Values.
   if (c.kind != "dam_break")
