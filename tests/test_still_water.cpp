@@ -12,14 +12,7 @@ namespace {
 
 struct StillWater {
   double d = 0.2, dx = 0.01, width = 0.4;
-  isph::CaseConfig config = make();
-  isph::CaseConfig make() const {
-    isph::CaseConfig c = isph::test::dam_break_config(width, 0.3, width, d, dx, 1.0);
-    // Known limitation (README): with negative pressures clamped, the corner particles of still
-    // water are pushed off balance; still water runs without the clamp.
-    c.clamp_negative_pressure = false;
-    return c;
-  }
+  isph::CaseConfig config = isph::test::dam_break_config(width, 0.3, width, d, dx, 1.0);
 };
 
 }  // namespace

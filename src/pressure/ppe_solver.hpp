@@ -19,10 +19,11 @@ struct PpeSolverParameters {
   LinearSolverKind kind = LinearSolverKind::bicgstab_ilu0;
   double tolerance = 1e-6;
   int max_iterations = 2000;
-  // Negative pressures set to zero after the solve ([solver] clamp_negative_pressure): water in
-  // a free-surface flow sustains no tension, and without the clamp Eq. (20) extrapolates tension
-  // into the walls under thin dam-break fronts, which then eject particles. The clamp upsets the
-  // balance of still water near the surface, so still-water runs switch it off (README).
+  // Negative fluid pressures set to zero after the solve ([solver] clamp_negative_pressure), and
+  // the wall pressures extrapolated again by Eq. (20) from the clamped fluid: water in a
+  // free-surface flow sustains no tension, and without the clamp the tension under thin dam-break
+  // fronts and at impacts sucks particles through the walls. Wall particles above a still free
+  // surface keep their (negative) linear extrapolation, which balances the corner particles.
   bool clamp_negative = true;
 };
 
@@ -41,6 +42,8 @@ class PpeSolver {
   const PpeSystem& system() const { return system_; }
 
  private:
+  void clamp_fluid_tension(const Particles& particles);
+
   PpeSolverParameters params_;
   PpeSystem system_;
   std::unique_ptr<Preconditioner> preconditioner_;

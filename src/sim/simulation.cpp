@@ -162,7 +162,6 @@ StepReport Simulation::step() {
     P.x[i] = xn_[i] + 0.5 * (un_[i] + P.u[i]) * dt;
     P.y[i] = yn_[i] + 0.5 * (vn_[i] + P.v[i]) * dt;
   }
-  report.wall_contacts = enforce_wall_contact(P, faces_);
   timings_.rest += seconds_since(t0);
 
   // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
@@ -170,6 +169,8 @@ StepReport Simulation::step() {
   t0 = clock_type::now();
   compute_density_ratio(P, list_, pairs_, kernel_, lattice_sum_);
   shifting_.apply(P, list_, pairs_, dt);
+  // Last, so that no later position change can move a particle into a wall.
+  report.wall_contacts = enforce_wall_contact(P, faces_);
   timings_.operators += seconds_since(t0);
 
   t0 = clock_type::now();
