@@ -26,6 +26,7 @@ add_library(isph_core STATIC
   src/physics/free_surface.cpp
   src/physics/conventional_operators.cpp
   src/physics/shifting.cpp
+  src/physics/viscosity.cpp
   src/physics/wall_contact.cpp
   src/pressure/sparse_matrix.cpp
   src/pressure/krylov.cpp

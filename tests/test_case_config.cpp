@@ -69,4 +69,5 @@ TEST(CaseConfig, BadValuesAreNamed) {
   EXPECT_NE(error_of(kCase, {"resolution.dx=0.00001"}).find("max_particles"), std::string::npos);
   EXPECT_NE(error_of(kCase, {"solver.sheme=\"cq\""}).find("unknown key"), std::string::npos);
   EXPECT_NE(error_of("[case\nkind = 1").find("malformed TOML"), std::string::npos);
+  EXPECT_NE(error_of(kCase, {"fluid.turbulence=\"les\""}).find("fluid.turbulence"), std::string::npos);
 }

@@ -43,13 +43,17 @@ TEST(DamBreak, SurgeFrontFollowsMartinMoyce) {
   EXPECT_LT(volume_error, 0.01);
 }
 
-TEST(DamBreak, LobovskyImpactTimeAndVolume) {
-  // Lobovsky et al. (2014), H = 300 mm, H/dx = 30: sensor 1 (right wall, y = 3 mm) is hit at
-  // t sqrt(g/H) = 2.43-2.46 in the experiment; accepted window 2.3-2.6. Volume within 1 %.
+TEST(DamBreak, LobovskySensorOneAndVolume) {
+  // Lobovsky et al. (2014), H = 300 mm, H/dx = 30, the shipped case file: sensor 1 (right wall,
+  // y = 3 mm) is hit at t sqrt(g/H) = 2.43-2.46 in the experiment; accepted window 2.3-2.6. The
+  // mean pressure over t sqrt(g/H) in [3, 5], after the stochastic first peak, is the robust level:
+  // 0.724 rho g H in the experiment, within 15 %. Volume within 1 %.
   const double H = 0.3, g = 9.81;
   isph::CaseConfig c = isph::load_case(ISPH_CASES_DIR "/dam_break_lobovsky_h300.toml", {"resolution.dx=0.01"});
-  const double t_end = 3.0 * std::sqrt(H / g);
+  const double t_end = 5.0 * std::sqrt(H / g);
   isph::Simulation sim(c);
+  double level_sum = 0.0;
+  int level_count = 0;
   const double v0 = isph::compute_diagnostics(sim, {}).volume;
   double impact = -1.0, volume_error = 0.0;
   const isph::ProbeConfig& sensor1 = c.probes.at(0);
@@ -60,10 +64,14 @@ TEST(DamBreak, LobovskyImpactTimeAndVolume) {
     ASSERT_EQ(r.wall_crossings, 0u);
     const isph::NeighbourSearch& search = sim.search_at_current_positions();
     const double p = isph::sample_pressure(sim.particles(), search, sim.kernel(), sensor1.x, sensor1.y);
-    if (impact < 0.0 && p > 0.2 * c.density * g * H) impact = sim.time() * std::sqrt(g / H);
+    const double T = sim.time() * std::sqrt(g / H);
+    if (impact < 0.0 && p > 0.2 * c.density * g * H) impact = T;
+    if (T >= 3.0) { level_sum += p / (c.density * g * H); ++level_count; }
     volume_error = std::max(volume_error, std::abs(isph::compute_diagnostics(sim, r).volume / v0 - 1.0));
   }
   EXPECT_GE(impact, 2.3);
   EXPECT_LE(impact, 2.6);
+  ASSERT_GT(level_count, 0);
+  EXPECT_NEAR(level_sum / level_count, 0.724, 0.15 * 0.724);
   EXPECT_LT(volume_error, 0.01);
 }

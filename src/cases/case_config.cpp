@@ -29,6 +29,7 @@ const KeySpec kSchema[] = {
     {"fluid", "density", Type::number, false},
     {"fluid", "viscosity", Type::number, false},
     {"fluid", "gravity", Type::number, false},
+    {"fluid", "turbulence", Type::string, false},
     {"geometry", "tank_length", Type::number, true},
     {"geometry", "tank_height", Type::number, true},
     {"geometry", "column_width", Type::number, true},
@@ -238,6 +239,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source, const 
   r.get(root, "fluid", "density", c.density);
   r.get(root, "fluid", "viscosity", c.viscosity);
   r.get(root, "fluid", "gravity", c.gravity);
+  r.get(root, "fluid", "turbulence", c.turbulence);
   r.get(root, "geometry", "tank_length", c.tank_length);
   r.get(root, "geometry", "tank_height", c.tank_height);
   r.get(root, "geometry", "column_width", c.column_width);
@@ -265,6 +267,9 @@ CaseConfig parse_case(const std::string& text, const std::string& source, const 
   if (c.kind != "dam_break")
     r.fail("case.kind", r.where(root, "case.kind"), fmt::format("unknown case kind '{}' (expected \"dam_break\")", c.kind));
   require_positive(r, root, "fluid.density", c.density);
+  if (c.turbulence != "none" && c.turbulence != "sps")
+    r.fail("fluid.turbulence", r.where(root, "fluid.turbulence"),
+           fmt::format("unknown turbulence model '{}' (expected \"none\" or \"sps\")", c.turbulence));
   if (c.viscosity < 0.0) r.fail("fluid.viscosity", r.where(root, "fluid.viscosity"), "must not be negative");
   if (c.gravity < 0.0) r.fail("fluid.gravity", r.where(root, "fluid.gravity"), "must not be negative (it points down)");
   for (const char* k : {"geometry.tank_length", "geometry.tank_height", "geometry.column_width", "geometry.column_height"})

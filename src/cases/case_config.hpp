@@ -30,6 +30,7 @@ struct CaseConfig {
   double density = 1000.0;    // kg/m^3
   double viscosity = 1.0e-6;  // kinematic, m^2/s
   double gravity = 9.81;      // m/s^2, pointing down (-y)
+  std::string turbulence = "none";  // "none" (laminar) or "sps" (Smagorinsky sub-particle scale)
   // [geometry]
   double tank_length = 0.0, tank_height = 0.0, column_width = 0.0, column_height = 0.0;
   // [resolution]

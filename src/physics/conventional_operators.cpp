@@ -89,21 +89,4 @@ void ConventionalOperators::divergence(const OperatorContext& ctx, const double*
   }
 }
 
-void ConventionalOperators::laplacian(const OperatorContext& ctx, const std::vector<double>& c,
-                                      const double* u, const double* v, double* lu, double* lv) const {
-  const std::size_t nf = ctx.particles.n_fluid;
-  const NeighbourList& list = ctx.list;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nf; ++i) {
-    double su = 0.0, sv = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-      const std::uint32_t j = list.index[k];
-      su += c[k] * (u[j] - u[i]);
-      sv += c[k] * (v[j] - v[i]);
-    }
-    lu[i] = su;
-    lv[i] = sv;
-  }
-}
-
 }  // namespace isph

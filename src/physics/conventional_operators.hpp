@@ -37,9 +37,6 @@ class ConventionalOperators {
   void gradient(const OperatorContext& ctx, const double* f, double* gx, double* gy) const;
   // Divergence of (u, v) on fluid particles.
   void divergence(const OperatorContext& ctx, const double* u, const double* v, double* div) const;
-  // Laplacian of (u, v) on fluid particles, from coefficients made by laplacian_coefficients.
-  void laplacian(const OperatorContext& ctx, const std::vector<double>& c, const double* u,
-                 const double* v, double* lu, double* lv) const;
 
  private:
   double eta2_;

@@ -22,6 +22,13 @@ PpeSolverParameters ppe_parameters(const CaseConfig& c) {
   return p;
 }
 
+ViscosityParameters viscosity_parameters(const CaseConfig& c) {
+  ViscosityParameters v;
+  v.nu = c.viscosity;
+  v.model = parse_turbulence_model(c.turbulence);
+  return v;
+}
+
 ShiftingParameters shifting_parameters(const CaseConfig& c) {
   ShiftingParameters s;
   s.enabled = c.shifting;
@@ -41,6 +48,7 @@ Simulation::Simulation(const CaseConfig& config)
       skin_(0.5 * config.dx),
       search_(tank_.grid(), kernel_.support() + skin_),
       ops_(kernel_.h()),
+      viscosity_(viscosity_parameters(config)),
       ppe_(ppe_parameters(config)),
       shifting_(shifting_parameters(config), kernel_, config.dx),
       faces_(tank_.faces()) {
@@ -99,7 +107,7 @@ void Simulation::restore(const Particles& particles, const SimulationClock& cloc
 StepReport Simulation::step() {
   Particles& P = particles_;
   const std::size_t n = P.size(), nf = P.n_fluid;
-  const double dt = dt_, nu = config_.viscosity, gy = gravity_y_;
+  const double dt = dt_, gy = gravity_y_;
   StepReport report;
   for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_, &lu_, &lv_, &div_, &gx_, &gy_}) a->resize(n);
   const OperatorContext ctx{P, list_, pairs_};
@@ -107,9 +115,10 @@ StepReport Simulation::step() {
   // 1. Predictor at r_n.
   compute_pairs(true);
   auto t0 = clock_type::now();
-  if (nu > 0.0) {
+  if (viscosity_.active()) {
     ops_.laplacian_coefficients(ctx, lap_);
-    ops_.laplacian(ctx, lap_, P.u.data(), P.v.data(), lu_.data(), lv_.data());
+    if (viscosity_.needs_gradient()) ops_.prepare_gradient(ctx);
+    viscosity_.compute(ctx, ops_, lap_, lu_.data(), lv_.data());
   } else {
     std::fill(lu_.begin(), lu_.end(), 0.0);
     std::fill(lv_.begin(), lv_.end(), 0.0);
@@ -119,8 +128,8 @@ StepReport Simulation::step() {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     xn_[i] = P.x[i]; yn_[i] = P.y[i]; un_[i] = P.u[i]; vn_[i] = P.v[i];
-    us_[i] = P.u[i] + nu * lu_[i] * dt;
-    vs_[i] = P.v[i] + (gy + nu * lv_[i]) * dt;
+    us_[i] = P.u[i] + lu_[i] * dt;
+    vs_[i] = P.v[i] + (gy + lv_[i]) * dt;
     P.x[i] += us_[i] * dt;
     P.y[i] += vs_[i] * dt;
   }

@@ -1,6 +1,6 @@
 #pragma once
 // The projection-method ISPH time loop (the paper's Eqs. 6-12):
-//   1. predictor at r_n:   u* = u_n + (g + nu lap u_n) dt,  r* = r_n + u* dt
+//   1. predictor at r_n:   u* = u_n + (g + div(nu grad u_n)) dt,  r* = r_n + u* dt
 //   2. at r*: free surface (Appendix A), p_s, PPE (Eq. 9) with wall rows (Eq. 20), correction
 //              u_{n+1} = u* - dt/rho grad p,  r_{n+1} = r_n + (u_n + u_{n+1}) dt / 2
 //   3. at r_{n+1}: particle shifting.
@@ -20,6 +20,7 @@
 #include "physics/free_surface.hpp"
 #include "physics/pair_geometry.hpp"
 #include "physics/shifting.hpp"
+#include "physics/viscosity.hpp"
 #include "physics/wall_contact.hpp"
 #include "pressure/ppe_solver.hpp"
 
@@ -86,6 +87,7 @@ class Simulation {
   NeighbourList list_;
   PairGeometry pairs_;
   ConventionalOperators ops_;
+  ViscousAcceleration viscosity_;
   FreeSurfaceDetector detector_;
   HydrostaticReference hydrostatic_;
   PpeSolver ppe_;

@@ -1,0 +1,41 @@
+#pragma once
+// The viscous acceleration of the predictor, div(nu_eff grad u), with the Laplacian of
+// conventional_operators.hpp and a viscosity per pair nu_ij = nu + (nu_t,i + nu_t,j) / 2.
+// nu_t is zero for laminar flow; with the sub-particle-scale (SPS) turbulence closure of
+// Shao & Gotoh (2005) it is the Smagorinsky eddy viscosity nu_t = (C_s dx)^2 |S|,
+// |S| = sqrt(2 S_ab S_ab), C_s = 0.12. Wall particles move with the wall (no slip) and take the
+// eddy viscosity of their fluid partner.
+#include <string>
+#include <vector>
+
+#include "physics/conventional_operators.hpp"
+
+namespace isph {
+
+enum class TurbulenceModel { laminar, sps };
+
+TurbulenceModel parse_turbulence_model(const std::string& name);  // throws std::invalid_argument
+
+struct ViscosityParameters {
+  double nu = 1e-6;  // kinematic viscosity [m^2/s]
+  TurbulenceModel model = TurbulenceModel::laminar;
+  double smagorinsky = 0.12;
+};
+
+class ViscousAcceleration {
+ public:
+  explicit ViscousAcceleration(ViscosityParameters params) : params_(params) {}
+
+  // Writes the viscous acceleration of every fluid particle into (ax, ay). Needs the Laplacian
+  // coefficients c of the current pairs and, for the SPS model, the gradient correction prepared.
+  void compute(const OperatorContext& ctx, const ConventionalOperators& ops, const std::vector<double>& c,
+               double* ax, double* ay);
+  bool active() const { return params_.nu > 0.0 || params_.model != TurbulenceModel::laminar; }
+  bool needs_gradient() const { return params_.model == TurbulenceModel::sps; }
+
+ private:
+  ViscosityParameters params_;
+  std::vector<double> nu_t_, gux_, guy_, gvx_, gvy_;
+};
+
+}  // namespace isph
