@@ -63,7 +63,6 @@ class Simulation {
   double lattice_sum() const { return lattice_sum_; }
   double gravity_y() const { return gravity_y_; }
   const StepTimings& timings() const { return timings_; }
-  const PpeSolver& ppe() const { return ppe_; }
 
   // Bins the particles at their current positions for point queries (probes). Changes no state.
   const NeighbourSearch& search_at_current_positions();
