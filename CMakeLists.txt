@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(isph VERSION 0.1.0 LANGUAGES CXX)
+project(isph VERSION 0.1.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -17,6 +17,12 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+# OpenBLAS by name (not the generic libblas alternative): the GNN inference engine sets its thread
+# count, and the reference BLAS is 10x slower on its GEMMs.
+find_library(OPENBLAS_LIBRARY NAMES openblas REQUIRED)
+find_path(CBLAS_INCLUDE_DIR NAMES cblas.h PATH_SUFFIXES x86_64-linux-gnu REQUIRED)
+find_package(Torch REQUIRED)
 
 add_library(isph_core STATIC
   src/core/kernel.cpp
@@ -33,6 +39,9 @@ add_library(isph_core STATIC
   src/pressure/krylov.cpp
   src/pressure/ppe_assembly.cpp
   src/pressure/ppe_solver.cpp
+  src/pressure/gnn/gnn_model.cpp
+  src/pressure/gnn/gnn_graph.cpp
+  src/pressure/gnn/gnn_inference.cpp
   src/cases/case_config.cpp
   src/cases/case_schema.cpp
   src/cases/scene_builder.cpp
@@ -41,6 +50,13 @@ add_library(isph_core STATIC
   src/io/vtk_writer.cpp
   src/io/csv_writer.cpp
   src/io/checkpoint.cpp
+  src/io/hdf5_file.cpp
+  src/io/model_file.cpp
+  src/dataset/sweep_spec.cpp
+  src/dataset/trajectory.cpp
+  src/dataset/dataset_file.cpp
+  src/app/generate_command.cpp
+  src/app/model_command.cpp
   src/sim/simulation.cpp
   src/sim/observers.cpp
   src/sim/reference_solution.cpp
@@ -50,14 +66,24 @@ add_library(isph_core STATIC
   src/analysis/sloshing_linear.cpp
   src/analysis/solitary_wave.cpp
 )
-target_include_directories(isph_core PUBLIC src)
+target_include_directories(isph_core PUBLIC src ${HDF5_INCLUDE_DIRS} ${CBLAS_INCLUDE_DIR})
 target_compile_definitions(isph_core PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
 target_compile_options(isph_core PRIVATE -Wall -Wextra)
 target_link_libraries(isph_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus
-  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ${OPENBLAS_LIBRARY})
+
+# The only code that includes libtorch (slow to compile): the trainer.
+add_library(isph_learn STATIC
+  src/learn/message_passing.cpp
+  src/learn/gnn_network.cpp
+  src/learn/training_data.cpp
+  src/learn/train_command.cpp
+)
+target_compile_options(isph_learn PRIVATE -Wall -Wextra)
+target_link_libraries(isph_learn PUBLIC isph_core ${TORCH_LIBRARIES})
 
 add_executable(isph src/app/main.cpp)
-target_link_libraries(isph PRIVATE isph_core)
+target_link_libraries(isph PRIVATE isph_core isph_learn)
 set_target_properties(isph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 option(ISPH_BUILD_TESTS "Build the tests" ON)

@@ -8,6 +8,7 @@ add_executable(isph_unit_tests
   test_geometry.cpp
   test_operators.cpp
   test_analytical.cpp
+  test_gnn_inference.cpp
 )
 target_link_libraries(isph_unit_tests PRIVATE isph_core GTest::gtest_main)
 gtest_discover_tests(isph_unit_tests)
@@ -16,6 +17,7 @@ add_executable(isph_physics_tests
   test_still_water.cpp
   test_dam_break.cpp
   test_wave_cases.cpp
+  test_dataset.cpp
 )
 target_link_libraries(isph_physics_tests PRIVATE isph_core GTest::gtest_main)
 target_compile_definitions(isph_physics_tests PRIVATE
@@ -23,8 +25,16 @@ target_compile_definitions(isph_physics_tests PRIVATE
   ISPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 gtest_discover_tests(isph_physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# Links libtorch: the trainer's pieces.
+add_executable(isph_learn_tests test_learn.cpp)
+target_link_libraries(isph_learn_tests PRIVATE isph_learn GTest::gtest_main)
+target_compile_definitions(isph_learn_tests PRIVATE ISPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
+gtest_discover_tests(isph_learn_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_resume.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 set_tests_properties(cli_resume PROPERTIES TIMEOUT 600)
 add_test(NAME cli_generalisation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generalisation.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 set_tests_properties(cli_generalisation PROPERTIES TIMEOUT 600)
+add_test(NAME cli_generate_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_train.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases ${CMAKE_SOURCE_DIR}/tools)
+set_tests_properties(cli_generate_train PROPERTIES TIMEOUT 600)

@@ -1,0 +1,119 @@
+#include "app/model_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "dataset/dataset_file.hpp"
+#include "dataset/trajectory.hpp"
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/model_file.hpp"
+#include "pressure/gnn/gnn_inference.hpp"
+
+namespace isph {
+namespace {
+
+std::size_t parameter_count(GnnModel m) {
+  std::size_t n = 0;
+  for (const auto& [name, values] : model_parameters(m)) n += values->size();
+  return n;
+}
+
+void print_json_block(const char* title, const std::string& text) {
+  fmt::print("{}:\n", title);
+  try {
+    const auto j = nlohmann::ordered_json::parse(text);
+    for (const auto& [k, v] : j.items()) fmt::print("  {}: {}\n", k, v.is_string() ? v.get<std::string>() : v.dump());
+  } catch (const std::exception&) {
+    fmt::print("  {}\n", text);
+  }
+}
+
+}  // namespace
+
+int model_info_command(const std::string& path) {
+  ModelRecord r;
+  try {
+    r = read_model_file(path);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  const auto& a = r.model.arch;
+  const auto& z = r.model.normalisation;
+  fmt::print("model: {} (format version {}, written by isph {})\n", path, kModelFormatVersion, r.program_version);
+  fmt::print("architecture: encoder {} -> {} -> {}; {} message-passing layers of width {} (LayerNorm, aggregation, GELU, residual); "
+             "decoder {} -> {} -> 1; GELU (tanh form); {} parameters\n",
+             kGnnInputs, a.width, a.width, a.layers, a.width, a.width, a.decoder_width, parameter_count(r.model));
+  fmt::print("graph: r0 = {:g} dx = {:g} m (dx = {:g} m), edge weight r0/r - 1, aggregation {}\n", a.r0_over_dx, a.r0_over_dx * r.dx, r.dx,
+             a.normalised_aggregation ? "normalised by sum_j w_ij (Eq. 15)" : "not normalised");
+  fmt::print("inputs (mean, std):\n");
+  for (int k = 0; k < kGnnInputs; ++k) fmt::print("  {}: {:.6g}, {:.6g}\n", kGnnInputNames[k], z.input_mean[k], z.input_std[k]);
+  if (a.predict_increment)
+    fmt::print("output: {} = p_previous_dynamic + its change over the step (change: mean {:.6g}, std {:.6g})\n", kGnnOutputName,
+               z.output_mean, z.output_std);
+  else
+    fmt::print("output: {} (mean {:.6g}, std {:.6g})\n", kGnnOutputName, z.output_mean, z.output_std);
+  print_json_block("training data", r.training_data);
+  print_json_block("metrics", r.metrics);
+  fmt::print("command: {}\n", r.command);
+  return 0;
+}
+
+int model_predict_command(const ModelPredictOptions& o) {
+  ModelRecord r;
+  Trajectory t;
+  try {
+    r = read_model_file(o.model);
+    const DatasetInfo info = read_dataset_info(o.data_dir);
+    if (std::abs(info.dx - r.dx) > 1e-9 * r.dx)
+      throw std::runtime_error(fmt::format("{}: the model was trained at dx = {:g} m, the dataset has dx = {:g} m", o.model, r.dx, info.dx));
+    const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
+    t = read_trajectory(f.open_group(o.trajectory));
+    if (o.frame < 0 || static_cast<std::size_t>(o.frame) >= t.frames)
+      throw std::runtime_error(fmt::format("--frame {}: the trajectory has frames 0..{}", o.frame, t.frames - 1));
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  const std::size_t n = t.n_fluid, f = static_cast<std::size_t>(o.frame);
+  std::vector<float> inputs(n * kGnnInputs), out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = t.at(f, i);
+    inputs[i * kGnnInputs + 0] = t.u_star[2 * k];
+    inputs[i * kGnnInputs + 1] = t.u_star[2 * k + 1];
+    inputs[i * kGnnInputs + 2] = t.gamma[k];
+    inputs[i * kGnnInputs + 3] = t.p_previous_dynamic[k];
+  }
+  GnnGraph graph;
+  build_gnn_graph(t.position.data() + t.at(f, 0) * 2, n, r.model.arch.r0_over_dx * r.dx, r.model.arch.normalised_aggregation, graph);
+  GnnInference engine(r.model);
+  engine.run(inputs.data(), graph, out.data());
+  double e2 = 0, r2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = t.at(f, i);
+    if (t.free_surface[k]) continue;
+    e2 += std::pow(double(out[i]) - t.p_dynamic[k], 2);
+    r2 += std::pow(double(t.p_dynamic[k]), 2);
+  }
+  try {
+    write_atomically(o.out, [&](std::ostream& s) {
+      s << "index,free_surface,prediction,target,previous\n";
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = t.at(f, i);
+        s << fmt::format("{},{},{:.9g},{:.9g},{:.9g}\n", i, int(t.free_surface[k]), out[i], t.p_dynamic[k], t.p_previous_dynamic[k]);
+      }
+    });
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  fmt::print("{} {} frame {}: {} fluid particles, {} edges, relative L2 error of p - p_s off the free surface {:.4f}\n", o.split, o.trajectory,
+             o.frame, n, graph.edges(), r2 > 0 ? std::sqrt(e2 / r2) : 0.0);
+  return 0;
+}
+
+}  // namespace isph

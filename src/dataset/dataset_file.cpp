@@ -1,0 +1,176 @@
+#include "dataset/dataset_file.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "dataset/trajectory.hpp"
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace isph {
+namespace {
+
+// Running sums in double over a fixed order of values: the same statistics on every run.
+struct Moments {
+  double n = 0, sum = 0, sum2 = 0;
+  void add(double v) { n += 1, sum += v, sum2 += v * v; }
+  double mean() const { return n > 0 ? sum / n : 0.0; }
+  double std() const { return n > 1 ? std::sqrt(std::max(sum2 / n - mean() * mean(), 0.0)) : 1.0; }
+  nlohmann::ordered_json json() const { return {{"mean", mean()}, {"std", std()}, {"count", n}}; }
+};
+
+struct Statistics {
+  std::array<Moments, kGnnInputs> in;
+  Moments out, increment;
+  double outliers = 0;
+  // Inputs over every fluid particle (the network sees them all); the output over the fluid
+  // particles off the free surface, where the loss is taken; outliers (either pressure) in neither.
+  void add(const Trajectory& t) {
+    for (std::size_t f = 0; f < t.frames; ++f) {
+      const double ps_max = frame_max_hydrostatic(t.p_s.data() + t.at(f, 0), t.n_fluid);
+      for (std::size_t i = 0; i < t.n_fluid; ++i) {
+        const std::size_t k = t.at(f, i);
+        if (is_pressure_outlier(t.p_dynamic[k], ps_max) || is_pressure_outlier(t.p_previous_dynamic[k], ps_max)) {
+          outliers += 1;
+          continue;
+        }
+        in[0].add(t.u_star[2 * k]);
+        in[1].add(t.u_star[2 * k + 1]);
+        in[2].add(t.gamma[k]);
+        in[3].add(t.p_previous_dynamic[k]);
+        if (!t.free_surface[k]) out.add(t.p_dynamic[k]), increment.add(t.p_dynamic[k] - t.p_previous_dynamic[k]);
+      }
+    }
+  }
+};
+
+nlohmann::ordered_json field_table() {
+  auto f = [](const char* shape, const char* type, const char* units, const char* what) {
+    return nlohmann::ordered_json{{"shape", shape}, {"type", type}, {"units", units}, {"description", what}};
+  };
+  nlohmann::ordered_json j;
+  j["time"] = f("T", "float64", "s", "time of the pressure solve");
+  j["particle_type"] = f("N", "int32", "", "0 fluid, 1 wall; fluid particles are the columns [0, n_fluid)");
+  j["position"] = f("T,N,2", "float32", "m", "r*, where the pressure is solved");
+  j["free_surface"] = f("T,N", "uint8", "", "1 on free-surface particles (p = 0)");
+  j["wall_distance"] = f("T,N", "float32", "m", "distance to the nearest solid surface (0 on walls)");
+  j["u_star"] = f("T,N,2", "float32", "m/s", "intermediate velocity u*");
+  j["gamma"] = f("T,N", "float32", "Pa/m^2", "the PPE source of Eq. (9), rho/dt div u* blended with the density error (0 on walls)");
+  j["p_previous_dynamic"] = f("T,N", "float32", "Pa", "previous pressure minus p_s");
+  j["p_dynamic"] = f("T,N", "float32", "Pa", "solved pressure minus p_s (the target)");
+  j["p_s"] = f("T,N", "float32", "Pa", "hydrostatic reference rho g z, z below the nearest free-surface particle");
+  return j;
+}
+
+}  // namespace
+
+double frame_max_hydrostatic(const float* p_s, std::size_t n_fluid) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < n_fluid; ++i) m = std::max(m, static_cast<double>(p_s[i]));
+  return m;
+}
+
+bool dataset_complete(const fs::path& dir) {
+  return fs::exists(dir / "metadata.json") && fs::exists(dir / "train.h5") && fs::exists(dir / "test.h5");
+}
+
+void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases, const fs::path& dir, bool quiet) {
+  Statistics stats;
+  nlohmann::ordered_json splits;
+  double dt = 0.0;
+  for (const char* split : {"train", "test"}) {
+    const fs::path file = dir / (std::string(split) + ".h5"), tmp = file.string() + ".tmp";
+    auto& list = splits[split] = nlohmann::ordered_json::array();
+    {
+      Hdf5Location f = create_hdf5_file(tmp.string());
+      for (const auto& c : cases) {
+        if (c.split != split) continue;
+        const std::string name = fmt::format("{:05d}", c.index);
+        const fs::path src = dir / "trajectories" / fmt::format("{}_{}.h5", split, name);
+        const Trajectory t = read_trajectory(open_hdf5_file(src.string()));
+        write_trajectory(f.create_group(name), t);
+        if (std::string(split) == "train") stats.add(t);
+        dt = t.dt;
+        list.push_back({{"group", name}, {"n_particles", t.particles}, {"n_fluid", t.n_fluid},
+                        {"parameters", nlohmann::ordered_json::parse(t.parameters_json)}});
+      }
+    }
+    fs::rename(tmp, file);
+    if (!quiet) fmt::print(stderr, "assembled {} ({} trajectories)\n", file.string(), list.size());
+  }
+  nlohmann::ordered_json m;
+  m["format"] = kDatasetFormat;
+  m["format_version"] = kDatasetFormatVersion;
+  m["program_version"] = ISPH_VERSION;
+  m["spec"] = fs::path(spec.path).filename().string();
+  m["base_case"] = fs::path(spec.base_case).filename().string();
+  m["seed"] = spec.seed;
+  m["scheme"] = spec.scheme;
+  m["dx"] = spec.dx;
+  m["dt"] = dt;
+  m["frames"] = spec.frames;
+  m["frame_interval"] = spec.frame_interval;
+  m["fields"] = field_table();
+  m["normalisation"] = {{"over", "training split; inputs: fluid particles; output: fluid particles off the free surface; "
+                                 "both without outliers"},
+                        {"outlier_rule", fmt::format("|p - p_s| or |p_previous - p_s| above {:g} times the frame's largest p_s", kOutlierHeads)},
+                        {"outliers", stats.outliers},
+                        {"u_star", stats.in[0].json()}, {"v_star", stats.in[1].json()}, {"gamma", stats.in[2].json()},
+                        {"p_previous_dynamic", stats.in[3].json()}, {"p_dynamic", stats.out.json()},
+                        {"p_dynamic_increment", stats.increment.json()}};
+  m["trajectories"] = splits;
+  write_atomically(dir / "metadata.json", [&](std::ostream& s) { s << m.dump(1) << "\n"; });
+}
+
+GnnNormalisation training_normalisation(const DatasetInfo& info, const GnnArchitecture& arch) {
+  GnnNormalisation z = info.normalisation;
+  if (arch.predict_increment) z.output_mean = info.increment_mean, z.output_std = info.increment_std;
+  return z;
+}
+
+DatasetInfo read_dataset_info(const fs::path& dir) {
+  if (!dataset_complete(dir))
+    throw std::runtime_error(dir.string() + ": not a finished dataset (train.h5, test.h5 and metadata.json are needed; run isph generate)");
+  nlohmann::json m;
+  try {
+    std::ifstream in(dir / "metadata.json");
+    m = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error((dir / "metadata.json").string() + ": " + e.what());
+  }
+  if (m.value("format", "") != kDatasetFormat || m.value("format_version", 0) != kDatasetFormatVersion)
+    throw std::runtime_error((dir / "metadata.json").string() + ": not a dataset of format " + kDatasetFormat + " version " +
+                             std::to_string(kDatasetFormatVersion));
+  DatasetInfo info;
+  info.dir = dir;
+  info.dx = m.at("dx");
+  info.dt = m.at("dt");
+  info.frame_interval = m.at("frame_interval");
+  info.description = fmt::format("{} sweep of {} ({} scheme, dx = {:g} m, seed {}, {} train / {} test trajectories of {} frames)",
+                                 m.at("spec").get<std::string>(), m.at("base_case").get<std::string>(),
+                                 m.at("scheme").get<std::string>(), info.dx, m.at("seed").get<std::uint64_t>(),
+                                 m["trajectories"]["train"].size(), m["trajectories"]["test"].size(), m.at("frames").get<int>());
+  const auto& n = m.at("normalisation");
+  int k = 0;
+  for (const char* name : kGnnInputNames) {
+    const char* key = std::string(name) == "p_previous_dynamic" ? "p_previous_dynamic" : name;
+    info.normalisation.input_mean[k] = n.at(key).at("mean").get<float>();
+    info.normalisation.input_std[k] = std::max(n.at(key).at("std").get<float>(), 1e-12f);
+    ++k;
+  }
+  info.normalisation.output_mean = n.at("p_dynamic").at("mean").get<float>();
+  info.normalisation.output_std = std::max(n.at("p_dynamic").at("std").get<float>(), 1e-12f);
+  info.increment_mean = n.at("p_dynamic_increment").at("mean").get<float>();
+  info.increment_std = std::max(n.at("p_dynamic_increment").at("std").get<float>(), 1e-12f);
+  for (const auto& t : m["trajectories"]["train"]) info.train_groups.push_back(t.at("group"));
+  for (const auto& t : m["trajectories"]["test"]) info.test_groups.push_back(t.at("group"));
+  return info;
+}
+
+}  // namespace isph

@@ -1,0 +1,51 @@
+#pragma once
+// A generated dataset folder: train.h5 and test.h5 (one group per trajectory, "00000", ...;
+// trajectory.hpp lists its datasets) and metadata.json: the sweep (seed, spec, base case), dx,
+// dt, frame interval, the fields with their shapes and units, each trajectory's parameters, the
+// normalisation statistics of the network's inputs and output over the training split, and the
+// program version. metadata.json is written last: a folder without it is not a finished dataset.
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dataset/sweep_spec.hpp"
+#include "pressure/gnn/gnn_model.hpp"
+
+namespace isph {
+
+inline constexpr const char* kDatasetFormat = "isph-pressure-dataset";
+inline constexpr int kDatasetFormatVersion = 1;
+
+// A pressure the network should neither learn nor be judged on: |p - p_s| above
+// kOutlierHeads times the frame's largest hydrostatic pressure. The PPE solve now and then leaves
+// an isolated particle at an impact with 10^6 to 10^9 Pa (seen in the dam-break sweep at
+// dx = 0.02 m, one particle in ~10^6); such values are artefacts of a nearly empty
+// neighbourhood, not flow, and one of them outweighs every other error of a frame.
+inline constexpr double kOutlierHeads = 20.0;
+inline bool is_pressure_outlier(double p_dynamic, double frame_max_p_s) {
+  return std::abs(p_dynamic) > kOutlierHeads * frame_max_p_s;
+}
+// The largest p_s over the first n_fluid columns of a frame (fields laid out T x N).
+double frame_max_hydrostatic(const float* p_s_of_frame, std::size_t n_fluid);
+
+bool dataset_complete(const std::filesystem::path& dir);
+// Writes DIR/train.h5, DIR/test.h5 (each via .tmp and a rename) from DIR/trajectories/*.h5, then
+// DIR/metadata.json.
+void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases, const std::filesystem::path& dir, bool quiet);
+
+struct DatasetInfo {
+  std::filesystem::path dir;
+  double dx = 0.0, dt = 0.0, frame_interval = 0.0;
+  std::string description;  // base case and spec, for the model's record
+  GnnNormalisation normalisation;    // output: of p - p_s
+  float increment_mean = 0.0f, increment_std = 1.0f;  // of p - p_previous over a step (increment target)
+  std::vector<std::string> train_groups, test_groups;
+};
+// Reads DIR/metadata.json; a missing or unfinished dataset throws std::runtime_error naming it.
+DatasetInfo read_dataset_info(const std::filesystem::path& dir);
+// The normalisation a network of `arch` trains with: the output statistics are those of its target.
+GnnNormalisation training_normalisation(const DatasetInfo& info, const GnnArchitecture& arch);
+
+}  // namespace isph

@@ -1,0 +1,48 @@
+#pragma once
+// One training trajectory: the pressure solves of one simulation at regularly spaced frames,
+// particle by particle in id order (the same particle in the same column of every frame).
+// Fields, frames first, float32 unless said:
+//   time (T, float64)           t of the solve
+//   particle_type (N, int32)    0 fluid, 1 wall
+//   position (T, N, 2)          r*, where the PPE is solved [m]
+//   free_surface (T, N, uint8)  1 on free-surface particles (p = 0 there)
+//   wall_distance (T, N)        distance to the nearest solid surface [m]
+//   u_star (T, N, 2)            intermediate velocity [m/s]
+//   gamma (T, N)                the PPE source of Eq. (9) [1/s^2 ... as assembled, Pa/m^2] (0 on walls)
+//   p_previous_dynamic (T, N)   the previous step's pressure minus p_s [Pa]
+//   p_dynamic (T, N)            the solved pressure minus p_s [Pa] (the target)
+//   p_s (T, N)                  the hydrostatic reference rho g z [Pa]
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cases/case_config.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace isph {
+
+struct Trajectory {
+  std::size_t frames = 0, particles = 0, n_fluid = 0;
+  double dx = 0.0, dt = 0.0;
+  std::vector<double> time;
+  std::vector<std::int32_t> particle_type;
+  std::vector<float> position, u_star;  // T x N x 2
+  std::vector<std::uint8_t> free_surface;
+  std::vector<float> wall_distance, gamma, p_previous_dynamic, p_dynamic, p_s;  // T x N
+  std::string parameters_json = "{}";  // the sweep's parameters of this case
+
+  void resize(std::size_t t, std::size_t n);
+  std::size_t at(std::size_t frame, std::size_t particle) const { return frame * particles + particle; }
+};
+
+// Runs `config` and records `frames` pressure solves, the first at the first step whose solve
+// time reaches `interval`, then every `interval`. `progress(frame)` is called after each frame.
+// Throws std::runtime_error if the simulation diverges.
+Trajectory record_trajectory(const CaseConfig& config, int frames, double interval,
+                             const std::function<void(int)>& progress = {});
+
+void write_trajectory(const Hdf5Location& where, const Trajectory& t);
+Trajectory read_trajectory(const Hdf5Location& where);
+
+}  // namespace isph

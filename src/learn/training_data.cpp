@@ -1,0 +1,75 @@
+#include "learn/training_data.hpp"
+
+#include "dataset/trajectory.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace isph::learn {
+
+float wall_loss_weight(bool free_surface, double wall_distance, double dx) {
+  if (free_surface) return 0.0f;
+  if (wall_distance < 3.0 * dx) return 3.0f;
+  if (wall_distance < 6.0 * dx) return 2.0f;
+  return 1.0f;
+}
+
+std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& split, const std::vector<std::string>& groups,
+                                    const GnnArchitecture& arch, int stride, const std::function<void(std::size_t, std::size_t)>& progress) {
+  const Hdf5Location file = open_hdf5_file((info.dir / (split + ".h5")).string());
+  const GnnNormalisation z = training_normalisation(info, arch);
+  const double r0 = arch.r0_over_dx * info.dx;
+  std::vector<FrameSample> out;
+  GnnGraph graph;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const Trajectory t = read_trajectory(file.open_group(groups[g]));
+    const auto n = static_cast<std::int64_t>(t.n_fluid);
+    for (std::size_t f = 0; f < t.frames; f += static_cast<std::size_t>(std::max(stride, 1))) {
+      FrameSample s;
+      s.trajectory = static_cast<int>(g), s.frame = static_cast<int>(f), s.frames_in_trajectory = static_cast<int>(t.frames);
+      s.inputs = torch::empty({n, kGnnInputs});
+      s.target = torch::empty({n});
+      s.loss_weight = torch::empty({n});
+      s.target_raw = torch::empty({n});
+      s.previous_raw = torch::empty({n});
+      s.interior = torch::empty({n});
+      float* in = s.inputs.data_ptr<float>();
+      const double ps_max = frame_max_hydrostatic(t.p_s.data() + t.at(f, 0), t.n_fluid);
+      for (std::int64_t i = 0; i < n; ++i) {
+        const std::size_t k = t.at(f, static_cast<std::size_t>(i));
+        const float raw[kGnnInputs] = {t.u_star[2 * k], t.u_star[2 * k + 1], t.gamma[k], t.p_previous_dynamic[k]};
+        for (int c = 0; c < kGnnInputs; ++c) in[i * kGnnInputs + c] = (raw[c] - z.input_mean[c]) / z.input_std[c];
+        const float base = arch.predict_increment ? t.p_previous_dynamic[k] : 0.0f;
+        s.target.data_ptr<float>()[i] = (t.p_dynamic[k] - base - z.output_mean) / z.output_std;
+        s.target_raw.data_ptr<float>()[i] = t.p_dynamic[k];
+        s.previous_raw.data_ptr<float>()[i] = t.p_previous_dynamic[k];
+        // Outliers (dataset_file.hpp) are neither learnt nor scored.
+        const bool outlier = is_pressure_outlier(t.p_dynamic[k], ps_max) || is_pressure_outlier(t.p_previous_dynamic[k], ps_max);
+        s.loss_weight.data_ptr<float>()[i] = outlier ? 0.0f : wall_loss_weight(t.free_surface[k] != 0, t.wall_distance[k], info.dx);
+        s.interior.data_ptr<float>()[i] = t.free_surface[k] || outlier ? 0.0f : 1.0f;
+        s.outliers += outlier ? 1 : 0;
+      }
+      build_gnn_graph(t.position.data() + t.at(f, 0) * 2, t.n_fluid, r0, arch.normalised_aggregation, graph);
+      s.graph = to_tensors(graph);
+      out.push_back(std::move(s));
+    }
+    if (progress) progress(g + 1, groups.size());
+  }
+  return out;
+}
+
+FrameSample concatenate(const std::vector<const FrameSample*>& frames) {
+  if (frames.size() == 1) return *frames[0];
+  FrameSample s;
+  std::vector<torch::Tensor> in, tg, w, tr, pr, it;
+  std::vector<const GraphTensors*> graphs;
+  for (const auto* f : frames) {
+    in.push_back(f->inputs), tg.push_back(f->target), w.push_back(f->loss_weight);
+    tr.push_back(f->target_raw), pr.push_back(f->previous_raw), it.push_back(f->interior);
+    graphs.push_back(&f->graph);
+  }
+  s.inputs = torch::cat(in), s.target = torch::cat(tg), s.loss_weight = torch::cat(w);
+  s.target_raw = torch::cat(tr), s.previous_raw = torch::cat(pr), s.interior = torch::cat(it);
+  s.graph = learn::concatenate(graphs);
+  return s;
+}
+
+}  // namespace isph::learn

@@ -1,0 +1,38 @@
+#pragma once
+// A dataset split loaded for training: per frame, the fluid particles' standardised inputs and
+// target, the loss weights of Eq. (21), the raw values the metrics need, and the graph.
+#include <torch/torch.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dataset/dataset_file.hpp"
+#include "learn/message_passing.hpp"
+
+namespace isph::learn {
+
+struct FrameSample {
+  int trajectory = 0, frame = 0, frames_in_trajectory = 0;
+  torch::Tensor inputs;        // (n, 4) standardised
+  torch::Tensor target;        // (n) standardised p - p_s
+  torch::Tensor loss_weight;   // (n) Eq. (21): 0 on the free surface, 3 within 3 dx of a wall, 2 within 6 dx, else 1
+  torch::Tensor target_raw;    // (n) p - p_s [Pa]
+  torch::Tensor previous_raw;  // (n) previous p - p_s [Pa] (the persistence baseline)
+  torch::Tensor interior;      // (n) float 1 off the free surface (and not an outlier)
+  std::size_t outliers = 0;    // particles left out as pressure outliers (dataset_file.hpp)
+  GraphTensors graph;
+};
+
+// Eq. (21)'s weight of a fluid particle.
+float wall_loss_weight(bool free_surface, double wall_distance, double dx);
+
+// Loads `groups` of DIR/<split>.h5, every `stride`-th frame; `progress(done, total)` per trajectory.
+std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& split, const std::vector<std::string>& groups,
+                                    const GnnArchitecture& arch, int stride,
+                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// Several frames as one batch (block-diagonal graph).
+FrameSample concatenate(const std::vector<const FrameSample*>& frames);
+
+}  // namespace isph::learn

@@ -1,0 +1,287 @@
+// GnnInference (float32, GEMM tiles, CSR SpMM) against a plain double-precision forward pass of
+// gnn_model.hpp's network, and its promises: no allocation once warm, the same bits on every call
+// and every thread count, invalid models rejected.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "pressure/gnn/gnn_graph.hpp"
+#include "pressure/gnn/gnn_inference.hpp"
+#include "pressure/gnn/gnn_model.hpp"
+
+namespace isph {
+namespace {
+
+// Uniform numbers from mt19937 by our own mapping (std::uniform_real_distribution's output is not
+// specified across standard libraries).
+class Uniform {
+ public:
+  explicit Uniform(unsigned seed) : rng_(seed) {}
+  double operator()(double a, double b) { return a + (b - a) * ((static_cast<double>(rng_()) + 0.5) / 4294967296.0); }
+
+ private:
+  std::mt19937 rng_;
+};
+
+// Weights uniform in +-sqrt(3 / in) (unit variance of a pre-activation fed unit-variance inputs),
+// so every activation stays O(1) and GELU's curvature is exercised; a non-trivial normalisation.
+GnnModel random_model(const GnnArchitecture& arch, unsigned seed) {
+  GnnModel m = make_gnn_model_shapes(arch);
+  Uniform u(seed);
+  auto fill = [&](DenseLayer& d) {
+    const double a = std::sqrt(3.0 / d.in);
+    for (float& w : d.weight) w = static_cast<float>(u(-a, a));
+    for (float& b : d.bias) b = static_cast<float>(u(-0.5, 0.5));
+  };
+  fill(m.encoder1), fill(m.encoder2), fill(m.decoder1), fill(m.decoder2);
+  for (MessagePassingLayer& mp : m.layers) {
+    for (float& g : mp.norm.gamma) g = static_cast<float>(u(0.5, 1.5));
+    for (float& b : mp.norm.beta) b = static_cast<float>(u(-0.3, 0.3));
+    fill(mp.self), fill(mp.neighbour), fill(mp.out);
+  }
+  m.normalisation.input_mean = {0.1f, -0.2f, 5.0f, 100.0f};
+  m.normalisation.input_std = {0.05f, 0.08f, 2.0f, 300.0f};
+  m.normalisation.output_mean = 3.0f;
+  m.normalisation.output_std = 2.5f;
+  return m;
+}
+
+struct Points {
+  std::vector<double> x, y;
+  std::size_t size() const { return x.size(); }
+};
+
+// nx x ny lattice points of spacing dx, each moved by up to +-0.2 dx in x and y.
+Points jittered_lattice(int nx, int ny, double dx, unsigned seed) {
+  Uniform u(seed);
+  Points p;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      p.x.push_back((i + u(-0.2, 0.2)) * dx);
+      p.y.push_back((j + u(-0.2, 0.2)) * dx);
+    }
+  return p;
+}
+
+// Raw inputs spread over about +-1.7 standard deviations around the model's means.
+std::vector<float> random_inputs(const GnnModel& m, std::size_t n, unsigned seed) {
+  Uniform u(seed);
+  std::vector<float> in(n * kGnnInputs);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < kGnnInputs; ++k)
+      in[i * kGnnInputs + k] =
+          static_cast<float>(m.normalisation.input_mean[k] + m.normalisation.input_std[k] * u(-1.7, 1.7));
+  return in;
+}
+
+// The forward pass of gnn_model.hpp, written out plainly in double precision.
+std::vector<double> reference_forward(const GnnModel& m, const std::vector<float>& inputs, const GnnGraph& g) {
+  using Matrix = std::vector<std::vector<double>>;  // [node][channel]
+  const std::size_t n = g.nodes;
+  auto gelu = [](double x) { return 0.5 * x * (1.0 + std::tanh(std::sqrt(2.0 / M_PI) * (x + 0.044715 * x * x * x))); };
+  auto linear = [&](const DenseLayer& d, const Matrix& x) {
+    Matrix y(n, std::vector<double>(d.out));
+    for (std::size_t i = 0; i < n; ++i)
+      for (int o = 0; o < d.out; ++o) {
+        double s = d.bias.empty() ? 0.0 : d.bias[o];
+        for (int k = 0; k < d.in; ++k) s += static_cast<double>(d.weight[o * d.in + k]) * x[i][k];
+        y[i][o] = s;
+      }
+    return y;
+  };
+  auto apply_gelu = [&](Matrix x) {
+    for (auto& row : x)
+      for (double& v : row) v = gelu(v);
+    return x;
+  };
+  Matrix f(n, std::vector<double>(kGnnInputs));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < kGnnInputs; ++k)
+      f[i][k] = (inputs[i * kGnnInputs + k] - static_cast<double>(m.normalisation.input_mean[k])) / m.normalisation.input_std[k];
+  Matrix h = linear(m.encoder2, apply_gelu(linear(m.encoder1, f)));
+  const int w = m.arch.width;
+  for (const MessagePassingLayer& mp : m.layers) {
+    Matrix y(n, std::vector<double>(w)), agg(n, std::vector<double>(w, 0.0));
+    for (std::size_t i = 0; i < n; ++i) {
+      double mean = 0.0, var = 0.0;
+      for (double v : h[i]) mean += v / w;
+      for (double v : h[i]) var += (v - mean) * (v - mean) / w;
+      for (int c = 0; c < w; ++c) y[i][c] = (h[i][c] - mean) / std::sqrt(var + mp.norm.eps) * mp.norm.gamma[c] + mp.norm.beta[c];
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t e = g.offset[i]; e < g.offset[i + 1]; ++e)
+        for (int c = 0; c < w; ++c) agg[i][c] += static_cast<double>(g.weight[e]) * y[g.column[e]][c];
+    Matrix pre = linear(mp.self, y);
+    const Matrix from_neighbours = linear(mp.neighbour, agg);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < w; ++c) pre[i][c] += from_neighbours[i][c];
+    const Matrix update = linear(mp.out, apply_gelu(pre));
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < w; ++c) h[i][c] += update[i][c];
+  }
+  const Matrix q = linear(m.decoder2, apply_gelu(linear(m.decoder1, h)));
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = q[i][0] * m.normalisation.output_std + m.normalisation.output_mean;
+  return out;
+}
+
+// Largest |out - ref| / (|ref| + output_std). The float32 engine rounds at unit roundoff
+// u = 6e-8; a dot product of K <= 64 terms of random sign loses about sqrt(K) u = 5e-7 relative,
+// and about ten such stages run in series (encoder 2, per layer LayerNorm, SpMM and 2 GEMMs,
+// decoder 2) with O(1) gain each, plus a few ulp from the rational tanh: a few 1e-6 expected,
+// 1e-5 allowed. The output_std term measures near-zero outputs against the network's own output
+// scale (q is O(1) in standardised units), where a pure relative error would be meaningless.
+double max_relative_error(const std::vector<float>& out, const std::vector<double>& ref, const GnnModel& m) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    worst = std::max(worst, std::abs(out[i] - ref[i]) / (std::abs(ref[i]) + m.normalisation.output_std));
+  return worst;
+}
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// Sets the OpenMP thread count for a scope and restores it.
+class ThreadCount {
+ public:
+  explicit ThreadCount(int n) : saved_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(saved_); }
+
+ private:
+  int saved_;
+};
+
+constexpr double kDx = 0.01;
+constexpr double kTolerance = 1e-5;
+
+void expect_matches_reference(const GnnArchitecture& arch, int nx, int ny, unsigned seed) {
+  const GnnModel model = random_model(arch, seed);
+  const Points pts = jittered_lattice(nx, ny, kDx, seed + 1);
+  const std::vector<float> in = random_inputs(model, pts.size(), seed + 2);
+  GnnInference engine(model);
+  for (const bool normalised : {false, true}) {
+    GnnGraph g;
+    build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), arch.r0_over_dx * kDx, normalised, g);
+    ASSERT_GT(g.edges(), 4 * pts.size());  // about 8 neighbours each: the aggregation matters
+    std::vector<float> out(pts.size());
+    engine.run(in.data(), g, out.data());
+    const std::vector<double> ref = reference_forward(model, in, g);
+    double spread = 0.0;
+    for (double r : ref) spread = std::max(spread, std::abs(r - model.normalisation.output_mean));
+    EXPECT_GT(spread, 0.1 * model.normalisation.output_std);  // the outputs are not all the same
+    const double err = max_relative_error(out, ref, model);
+    EXPECT_LT(err, kTolerance) << "normalised = " << normalised;
+    std::printf("[ info ] width %d, %d layers, %zu nodes, %zu edges, normalised %d: max relative error %.2e\n",
+                arch.width, arch.layers, g.nodes, g.edges(), normalised, err);
+  }
+}
+
+TEST(GnnInference, MatchesDoublePrecisionReference) {
+  expect_matches_reference(GnnArchitecture{}, 20, 10, 11);  // width 32, 2 layers: 200 nodes, one tile
+}
+
+TEST(GnnInference, MatchesReferenceOverManyTilesAndOtherShapes) {
+  // 3 200 nodes: thirteen tiles, the last partial; a width other than 32 takes the generic SpMM.
+  expect_matches_reference(GnnArchitecture{}, 64, 50, 21);
+  GnnArchitecture other;
+  other.width = 24, other.layers = 3, other.decoder_width = 5;
+  expect_matches_reference(other, 30, 20, 31);
+  GnnArchitecture no_layers;
+  no_layers.layers = 0;
+  expect_matches_reference(no_layers, 20, 10, 41);
+}
+
+TEST(GnnInference, NoAllocationOnceWarmAndSameBits) {
+  const ThreadCount threads(2);
+  const GnnModel model = random_model(GnnArchitecture{}, 5);
+  const Points pts = jittered_lattice(20, 10, kDx, 6);
+  const std::vector<float> in = random_inputs(model, pts.size(), 7);
+  GnnGraph g;
+  build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), 1.7 * kDx, true, g);
+  GnnInference engine(model);
+  EXPECT_EQ(engine.capacity(), 0u);
+  std::vector<float> first(pts.size()), second(pts.size());
+  engine.run(in.data(), g, first.data());
+  const std::size_t allocations = engine.allocations();
+  EXPECT_GE(engine.capacity(), pts.size());
+  engine.run(in.data(), g, second.data());
+  EXPECT_EQ(engine.allocations(), allocations);
+  EXPECT_TRUE(same_bits(first, second));
+
+  // A smaller graph (the first 150 points) fits the buffers, and gives what a fresh engine gives.
+  const std::size_t m = 150;
+  GnnGraph small;
+  build_gnn_graph(pts.x.data(), pts.y.data(), m, 1.7 * kDx, true, small);
+  std::vector<float> warm(m), fresh(m);
+  engine.run(in.data(), small, warm.data());
+  EXPECT_EQ(engine.allocations(), allocations);
+  GnnInference(model).run(in.data(), small, fresh.data());
+  EXPECT_TRUE(same_bits(warm, fresh));
+}
+
+TEST(GnnInference, SameBitsOnEveryThreadCount) {
+  const GnnModel model = random_model(GnnArchitecture{}, 8);
+  const Points pts = jittered_lattice(64, 50, kDx, 9);  // 3 200 nodes, thirteen tiles
+  const std::vector<float> in = random_inputs(model, pts.size(), 10);
+  GnnGraph g;
+  build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), 1.7 * kDx, true, g);
+  GnnInference engine(model);
+  std::vector<std::vector<float>> out;
+  for (const int t : {1, 2, 3}) {
+    const ThreadCount threads(t);
+    out.emplace_back(pts.size());
+    engine.run(in.data(), g, out.back().data());
+  }
+  EXPECT_TRUE(same_bits(out[0], out[1]));
+  EXPECT_TRUE(same_bits(out[0], out[2]));
+}
+
+TEST(GnnInference, SameBitsFromEveryKernelVariant) {
+  // The AVX2 and AVX-512 builds of the per-node kernels must round exactly as the generic one.
+  const GnnModel model = random_model(GnnArchitecture{}, 14);
+  GnnArchitecture odd;  // width 24: the generic aggregation and the vector loops' remainders
+  odd.width = 24, odd.decoder_width = 5;
+  const GnnModel odd_model = random_model(odd, 15);
+  const Points pts = jittered_lattice(40, 30, kDx, 16);
+  const std::vector<float> in = random_inputs(model, pts.size(), 17);
+  GnnGraph g;
+  build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), 1.7 * kDx, true, g);
+  for (const GnnModel* m : {&model, &odd_model}) {
+    std::vector<float> generic(pts.size());
+    GnnInference(*m, GnnKernels::generic).run(in.data(), g, generic.data());
+    for (const GnnKernels k : {GnnKernels::avx2, GnnKernels::avx512}) {
+      if (!gnn_kernels_supported(k)) {
+        std::printf("[ info ] this CPU has no %s: not compared\n", to_string(k));
+        continue;
+      }
+      std::vector<float> out(pts.size());
+      GnnInference(*m, k).run(in.data(), g, out.data());
+      EXPECT_TRUE(same_bits(generic, out)) << to_string(k) << ", width " << m->arch.width;
+    }
+  }
+}
+
+TEST(GnnInference, RejectsInvalidModelAndGraph) {
+  GnnModel bad = random_model(GnnArchitecture{}, 12);
+  bad.layers[1].neighbour.weight.pop_back();
+  EXPECT_THROW(GnnInference{bad}, std::invalid_argument);
+  GnnModel bad_std = random_model(GnnArchitecture{}, 12);
+  bad_std.normalisation.input_std[2] = 0.0f;
+  EXPECT_THROW(GnnInference{bad_std}, std::invalid_argument);
+
+  GnnInference engine(random_model(GnnArchitecture{}, 13));
+  GnnGraph g;
+  g.nodes = 3;
+  g.offset = {0, 0, 0};  // one entry short
+  std::vector<float> in(3 * kGnnInputs, 0.0f), out(3);
+  EXPECT_THROW(engine.run(in.data(), g, out.data()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace isph
