@@ -25,10 +25,11 @@ namespace {
 
 using clock_type = std::chrono::steady_clock;
 
-std::string duration(double s) {
-  if (s < 60) return fmt::format("{:.0f} s", s);
-  if (s < 3600) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
-  return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s / 60, 60));
+std::string duration(double seconds) {
+  const auto s = static_cast<long long>(std::llround(seconds));
+  if (s < 60) return fmt::format("{} s", s);
+  if (s < 3600) return fmt::format("{} min {:02d} s", s / 60, static_cast<int>(s % 60));
+  return fmt::format("{} h {:02d} min", s / 3600, static_cast<int>(s / 60 % 60));
 }
 
 // Progress of the sweep: a line when a case finishes, and every 30 s the frames done overall.
