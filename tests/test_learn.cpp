@@ -118,8 +118,7 @@ TEST(GnnInference, EqualsTheLibtorchForwardOnRealFrames) {
       std::vector<float> raw(n * 4), out(n);
       torch::Tensor x = torch::empty({static_cast<std::int64_t>(n), 4}), previous = torch::empty({static_cast<std::int64_t>(n)});
       for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t k = t.at(f, i);
-        const float v[4] = {t.u_star[2 * k], t.u_star[2 * k + 1], t.gamma[k], t.p_previous_dynamic[k]};
+        const auto v = t.gnn_inputs(f, i);
         for (int c = 0; c < 4; ++c) raw[i * 4 + c] = v[c], x[i][c] = (v[c] - z.input_mean[c]) / z.input_std[c];
         previous[i] = v[3];
       }

@@ -7,16 +7,15 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <thread>
 
 #include "dataset/dataset_file.hpp"
 #include "dataset/sweep_spec.hpp"
 #include "dataset/trajectory.hpp"
 #include "io/atomic_file.hpp"
+#include "io/text_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -66,18 +65,11 @@ class SweepProgress {
 
 std::string case_name(const SweepCase& c) { return fmt::format("{}_{:05d}", c.split, c.index); }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // What identifies the sweep: a DIR written for another sweep is not resumed.
 nlohmann::ordered_json sweep_record(const SweepSpec& spec, const std::vector<SweepCase>& cases, const std::vector<std::string>& overrides) {
   nlohmann::ordered_json j;
-  j["spec"] = read_text(spec.path);
-  j["base_case"] = read_text(spec.base_case);
+  j["spec"] = read_text_file(spec.path);
+  j["base_case"] = read_text_file(spec.base_case);
   j["overrides"] = overrides;
   j["program_version"] = ISPH_VERSION;
   auto& list = j["cases"] = nlohmann::ordered_json::array();
@@ -105,7 +97,7 @@ int generate_command(const GenerateOptions& o) {
     fs::create_directories(traj_dir);
     const fs::path sweep_file = out / "sweep.json";
     if (fs::exists(sweep_file)) {
-      if (read_text(sweep_file) != record) {
+      if (read_text_file(sweep_file) != record) {
         fmt::print(stderr, "error: {} holds another sweep (its sweep.json differs from this spec, base case or --set values); "
                            "choose another --out or remove the folder\n", out.string());
         return 2;

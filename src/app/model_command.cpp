@@ -18,7 +18,7 @@ namespace {
 
 std::size_t parameter_count(GnnModel m) {
   std::size_t n = 0;
-  for (const auto& [name, values] : model_parameters(m)) n += values->size();
+  for (const auto& param : model_parameters(m)) n += param.values->size();
   return n;
 }
 
@@ -82,11 +82,8 @@ int model_predict_command(const ModelPredictOptions& o) {
   const std::size_t n = t.n_fluid, f = static_cast<std::size_t>(o.frame);
   std::vector<float> inputs(n * kGnnInputs), out(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = t.at(f, i);
-    inputs[i * kGnnInputs + 0] = t.u_star[2 * k];
-    inputs[i * kGnnInputs + 1] = t.u_star[2 * k + 1];
-    inputs[i * kGnnInputs + 2] = t.gamma[k];
-    inputs[i * kGnnInputs + 3] = t.p_previous_dynamic[k];
+    const auto x = t.gnn_inputs(f, i);
+    std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
   }
   GnnGraph graph;
   build_gnn_graph(t.position.data() + t.at(f, 0) * 2, n, r.model.arch.r0_over_dx * r.dx, r.model.arch.normalised_aggregation, graph);

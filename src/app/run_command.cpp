@@ -6,9 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "app/progress.hpp"
 #include "app/run_analysis.hpp"
@@ -16,6 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
+#include "io/text_file.hpp"
 #include "io/vtk_writer.hpp"
 #include "sim/observers.hpp"
 #include "sim/reference_solution.hpp"
@@ -27,13 +26,6 @@ namespace isph {
 namespace {
 
 constexpr double kCflWarning = 0.5;  // u_max dt / h
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Each wave gauge is followed by its analytical value where the case has one.
 std::vector<std::string> probe_columns(const CaseConfig& c, const ReferenceSolution& ref) {
@@ -295,7 +287,7 @@ int run_command(const RunOptions& options) {
   }
   for (const auto& w : config.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (o.out_dir.empty()) o.out_dir = (fs::path("out") / fs::path(o.case_file).stem()).string();
-  std::string fingerprint = read_file(o.case_file);
+  std::string fingerprint = read_text_file(o.case_file);
   for (const auto& s : o.overrides) fingerprint += "\n--set " + s;
 
   Checkpoint checkpoint;

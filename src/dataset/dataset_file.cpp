@@ -33,17 +33,15 @@ struct Statistics {
   // particles off the free surface, where the loss is taken; outliers (either pressure) in neither.
   void add(const Trajectory& t) {
     for (std::size_t f = 0; f < t.frames; ++f) {
-      const double ps_max = frame_max_hydrostatic(t.p_s.data() + t.at(f, 0), t.n_fluid);
+      const double ps_max = frame_max_hydrostatic(t, f);
       for (std::size_t i = 0; i < t.n_fluid; ++i) {
-        const std::size_t k = t.at(f, i);
-        if (is_pressure_outlier(t.p_dynamic[k], ps_max) || is_pressure_outlier(t.p_previous_dynamic[k], ps_max)) {
+        if (is_outlier_particle(t, f, i, ps_max)) {
           outliers += 1;
           continue;
         }
-        in[0].add(t.u_star[2 * k]);
-        in[1].add(t.u_star[2 * k + 1]);
-        in[2].add(t.gamma[k]);
-        in[3].add(t.p_previous_dynamic[k]);
+        const std::size_t k = t.at(f, i);
+        const auto x = t.gnn_inputs(f, i);
+        for (int c = 0; c < kGnnInputs; ++c) in[c].add(x[c]);
         if (!t.free_surface[k]) out.add(t.p_dynamic[k]), increment.add(t.p_dynamic[k] - t.p_previous_dynamic[k]);
       }
     }
@@ -70,9 +68,9 @@ nlohmann::ordered_json field_table() {
 
 }  // namespace
 
-double frame_max_hydrostatic(const float* p_s, std::size_t n_fluid) {
+double frame_max_hydrostatic(const Trajectory& t, std::size_t frame) {
   double m = 0.0;
-  for (std::size_t i = 0; i < n_fluid; ++i) m = std::max(m, static_cast<double>(p_s[i]));
+  for (std::size_t i = 0; i < t.n_fluid; ++i) m = std::max(m, static_cast<double>(t.p_s[t.at(frame, i)]));
   return m;
 }
 

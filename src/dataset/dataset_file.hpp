@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dataset/sweep_spec.hpp"
+#include "dataset/trajectory.hpp"
 #include "pressure/gnn/gnn_model.hpp"
 
 namespace isph {
@@ -27,8 +28,13 @@ inline constexpr double kOutlierHeads = 20.0;
 inline bool is_pressure_outlier(double p_dynamic, double frame_max_p_s) {
   return std::abs(p_dynamic) > kOutlierHeads * frame_max_p_s;
 }
-// The largest p_s over the first n_fluid columns of a frame (fields laid out T x N).
-double frame_max_hydrostatic(const float* p_s_of_frame, std::size_t n_fluid);
+// The largest p_s over the fluid particles of a frame.
+double frame_max_hydrostatic(const Trajectory& t, std::size_t frame);
+// Whether either pressure of particle i in a frame is an outlier (frame_max_p_s: of that frame).
+inline bool is_outlier_particle(const Trajectory& t, std::size_t frame, std::size_t i, double frame_max_p_s) {
+  const std::size_t k = t.at(frame, i);
+  return is_pressure_outlier(t.p_dynamic[k], frame_max_p_s) || is_pressure_outlier(t.p_previous_dynamic[k], frame_max_p_s);
+}
 
 bool dataset_complete(const std::filesystem::path& dir);
 // Writes DIR/train.h5, DIR/test.h5 (each via .tmp and a rename) from DIR/trajectories/*.h5, then

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "cases/case_config.hpp"
+#include "core/random.hpp"
 
 namespace isph {
 namespace {
@@ -66,9 +67,6 @@ SweepValue parse_value(const toml::node& n, const std::string& path, const std::
   if (varied && v.kind == SweepValue::Kind::fixed) fail(path, "sweep.vary." + key + " must be a range or a choice (fixed values go in sweep.set)");
   return v;
 }
-
-// Uniform in [0, 1) from the top 53 bits: the same on every standard library.
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // Resolves every key's value for one draw (`raw`: the drawn or fixed factor before `times`).
 std::map<std::string, double> resolve(const SweepSpec& s, const std::map<std::string, double>& raw, const toml::table& base) {
@@ -208,7 +206,7 @@ std::vector<SweepCase> draw_sweep_cases(const SweepSpec& s) {
     std::map<std::string, double> raw;
     for (const auto& [k, v] : s.set) raw[k] = v.values[0];
     for (const auto& [k, v] : s.vary) {
-      const double u = uniform(rng);
+      const double u = uniform01(rng);
       if (v.kind == SweepValue::Kind::range) raw[k] = v.values[0] + u * (v.values[1] - v.values[0]);
       else raw[k] = v.values[std::min(v.values.size() - 1, static_cast<std::size_t>(u * v.values.size()))];
     }

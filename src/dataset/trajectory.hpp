@@ -12,6 +12,7 @@
 //   p_previous_dynamic (T, N)   the previous step's pressure minus p_s [Pa]
 //   p_dynamic (T, N)            the solved pressure minus p_s [Pa] (the target)
 //   p_s (T, N)                  the hydrostatic reference rho g z [Pa]
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -19,6 +20,7 @@
 
 #include "cases/case_config.hpp"
 #include "io/hdf5_file.hpp"
+#include "pressure/gnn/gnn_model.hpp"
 
 namespace isph {
 
@@ -34,6 +36,11 @@ struct Trajectory {
 
   void resize(std::size_t t, std::size_t n);
   std::size_t at(std::size_t frame, std::size_t particle) const { return frame * particles + particle; }
+  // The network's raw inputs of particle i in a frame, in the order of kGnnInputNames.
+  std::array<float, kGnnInputs> gnn_inputs(std::size_t frame, std::size_t i) const {
+    const std::size_t k = at(frame, i);
+    return {u_star[2 * k], u_star[2 * k + 1], gamma[k], p_previous_dynamic[k]};
+  }
 };
 
 // Runs `config` and records `frames` pressure solves, the first at the first step whose solve

@@ -97,17 +97,6 @@ Hdf5Location Hdf5Location::open_group(const std::string& name) const {
 
 bool Hdf5Location::has(const std::string& name) const { return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0; }
 
-std::vector<std::string> Hdf5Location::children() const {
-  std::vector<std::string> names;
-  auto visit = [](hid_t, const char* n, const H5L_info_t*, void* data) -> herr_t {
-    static_cast<std::vector<std::string>*>(data)->emplace_back(n);
-    return 0;
-  };
-  H5Literate(id_, H5_INDEX_NAME, H5_ITER_INC, nullptr, visit, &names);
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 template <class T>
 void Hdf5Location::write(const std::string& name, const std::vector<hsize_t>& dims, const T* data, bool compress) const {
   const Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
@@ -151,24 +140,6 @@ std::vector<T> Hdf5Location::read(const std::string& name, std::vector<hsize_t>*
   if (total > 0 && H5Dread(ds.id, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw Hdf5Error("cannot read dataset " + child(name));
   if (dims_out) *dims_out = d;
-  return out;
-}
-
-template <class T>
-std::vector<T> Hdf5Location::read_rows(const std::string& name, hsize_t first, hsize_t count) const {
-  const std::vector<hsize_t> d = dims(name);
-  if (d.empty() || first + count > d[0]) throw Hdf5Error(child(name) + ": rows out of range");
-  std::vector<hsize_t> start(d.size(), 0), size = d;
-  start[0] = first, size[0] = count;
-  std::size_t total = 1;
-  for (auto v : size) total *= v;
-  std::vector<T> out(total);
-  const Handle ds{H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose};
-  const Handle fspace{H5Dget_space(ds.id), H5Sclose};
-  H5Sselect_hyperslab(fspace.id, H5S_SELECT_SET, start.data(), nullptr, size.data(), nullptr);
-  const Handle mspace{H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr), H5Sclose};
-  if (total > 0 && H5Dread(ds.id, memory_type<T>(), mspace.id, fspace.id, H5P_DEFAULT, out.data()) < 0)
-    throw Hdf5Error("cannot read dataset " + child(name));
   return out;
 }
 
@@ -226,8 +197,7 @@ double Hdf5Location::number_attribute(const std::string& name) const {
 
 #define ISPH_HDF5_INSTANTIATE(T)                                                                                     \
   template void Hdf5Location::write<T>(const std::string&, const std::vector<hsize_t>&, const T*, bool) const;       \
-  template std::vector<T> Hdf5Location::read<T>(const std::string&, std::vector<hsize_t>*) const;                    \
-  template std::vector<T> Hdf5Location::read_rows<T>(const std::string&, hsize_t, hsize_t) const;
+  template std::vector<T> Hdf5Location::read<T>(const std::string&, std::vector<hsize_t>*) const;
 ISPH_HDF5_INSTANTIATE(float)
 ISPH_HDF5_INSTANTIATE(double)
 ISPH_HDF5_INSTANTIATE(std::int32_t)

@@ -34,7 +34,6 @@ class Hdf5Location {
   Hdf5Location create_group(const std::string& name) const;
   Hdf5Location open_group(const std::string& name) const;
   bool has(const std::string& name) const;
-  std::vector<std::string> children() const;  // sorted by name
 
   // Datasets: dims (e.g. {T, N, 2}), data in C order. compress: chunked by the first dimension, deflate level 4.
   template <class T>
@@ -47,9 +46,6 @@ class Hdf5Location {
   // Reads a dataset converted to T (any numeric stored type); dims_out receives its shape.
   template <class T>
   std::vector<T> read(const std::string& name, std::vector<hsize_t>* dims_out = nullptr) const;
-  // Reads rows [first, first + count) of the first dimension.
-  template <class T>
-  std::vector<T> read_rows(const std::string& name, hsize_t first, hsize_t count) const;
 
   void set_attribute(const std::string& name, const std::string& value) const;
   void set_attribute(const std::string& name, double value) const;

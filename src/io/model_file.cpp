@@ -16,35 +16,22 @@ std::string input_names() {
   return s;
 }
 
-void add_dense(std::vector<std::pair<std::string, std::vector<float>*>>& out, const std::string& name, DenseLayer& d) {
-  out.emplace_back(name + ".weight", &d.weight);
-  if (!d.bias.empty()) out.emplace_back(name + ".bias", &d.bias);
-}
-
-std::vector<hsize_t> shape_of(const std::string& name, const GnnModel& m) {
-  // Weight matrices are 2-D (out, in); everything else 1-D.
-  auto dense_shape = [](const DenseLayer& d) { return std::vector<hsize_t>{static_cast<hsize_t>(d.out), static_cast<hsize_t>(d.in)}; };
-  if (name == "encoder.0.weight") return dense_shape(m.encoder1);
-  if (name == "encoder.2.weight") return dense_shape(m.encoder2);
-  if (name == "decoder.0.weight") return dense_shape(m.decoder1);
-  if (name == "decoder.2.weight") return dense_shape(m.decoder2);
-  if (name.rfind("layers.", 0) == 0 && name.find(".norm.") == std::string::npos && name.size() > 7 &&
-      name.compare(name.size() - 7, 7, ".weight") == 0)
-    return {static_cast<hsize_t>(m.arch.width), static_cast<hsize_t>(m.arch.width)};
-  return {};
+void add_dense(std::vector<ModelParameter>& out, const std::string& name, DenseLayer& d) {
+  out.push_back({name + ".weight", &d.weight, {static_cast<std::size_t>(d.out), static_cast<std::size_t>(d.in)}});
+  if (!d.bias.empty()) out.push_back({name + ".bias", &d.bias, {d.bias.size()}});
 }
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::vector<float>*>> model_parameters(GnnModel& m) {
-  std::vector<std::pair<std::string, std::vector<float>*>> out;
+std::vector<ModelParameter> model_parameters(GnnModel& m) {
+  std::vector<ModelParameter> out;
   add_dense(out, "encoder.0", m.encoder1);
   add_dense(out, "encoder.2", m.encoder2);
   for (std::size_t l = 0; l < m.layers.size(); ++l) {
     auto& mp = m.layers[l];
     const std::string p = "layers." + std::to_string(l);
-    out.emplace_back(p + ".norm.weight", &mp.norm.gamma);
-    out.emplace_back(p + ".norm.bias", &mp.norm.beta);
+    out.push_back({p + ".norm.weight", &mp.norm.gamma, {mp.norm.gamma.size()}});
+    out.push_back({p + ".norm.bias", &mp.norm.beta, {mp.norm.beta.size()}});
     add_dense(out, p + ".self", mp.self);
     add_dense(out, p + ".neighbour", mp.neighbour);
     add_dense(out, p + ".out", mp.out);
@@ -87,11 +74,8 @@ void write_model_file(const std::string& path, const ModelRecord& r) {
     {
       const auto w = f.create_group("weights");
       GnnModel copy = r.model;
-      for (auto& [name, values] : model_parameters(copy)) {
-        std::vector<hsize_t> shape = shape_of(name, copy);
-        if (shape.empty()) shape = {static_cast<hsize_t>(values->size())};
-        w.write(name, shape, values->data());
-      }
+      for (const auto& param : model_parameters(copy))
+        w.write(param.name, std::vector<hsize_t>(param.shape.begin(), param.shape.end()), param.values->data());
     }
     {
       const auto t = f.create_group("training");
@@ -144,12 +128,12 @@ ModelRecord read_model_file(const std::string& path) {
     r.model.normalisation.output_mean = n.read<float>("output_mean").at(0);
     r.model.normalisation.output_std = n.read<float>("output_std").at(0);
     const auto w = f.open_group("weights");
-    for (auto& [name, values] : model_parameters(r.model)) {
-      const std::size_t expected = values->size();
-      *values = w.read<float>(name);
-      if (values->size() != expected)
-        throw ModelFileError(path + ": weights/" + name + " has " + std::to_string(values->size()) + " values, the architecture needs " +
-                             std::to_string(expected));
+    for (const auto& param : model_parameters(r.model)) {
+      const std::size_t expected = param.values->size();
+      *param.values = w.read<float>(param.name);
+      if (param.values->size() != expected)
+        throw ModelFileError(path + ": weights/" + param.name + " has " + std::to_string(param.values->size()) +
+                             " values, the architecture needs " + std::to_string(expected));
     }
     check_gnn_model(r.model);
     const auto t = f.open_group("training");

@@ -15,6 +15,7 @@
 // solver's gets a ModelFileError naming the file and the problem.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pressure/gnn/gnn_model.hpp"
 
@@ -39,7 +40,13 @@ struct ModelRecord {
 // Writes PATH atomically (PATH.tmp, then renamed).
 void write_model_file(const std::string& path, const ModelRecord& record);
 ModelRecord read_model_file(const std::string& path);
-// The parameters in the file's naming, in the PyTorch module's order, with their arrays.
-std::vector<std::pair<std::string, std::vector<float>*>> model_parameters(GnnModel& model);
+// A parameter of the model: its name in the file (and the PyTorch module), its array, its shape.
+struct ModelParameter {
+  std::string name;
+  std::vector<float>* values;
+  std::vector<std::size_t> shape;  // (out, in) for a weight matrix, (size) otherwise
+};
+// The parameters in the PyTorch module's order.
+std::vector<ModelParameter> model_parameters(GnnModel& model);
 
 }  // namespace isph

@@ -39,7 +39,7 @@ GnnModel to_model(GnnNetwork& net, const GnnNormalisation& normalisation) {
   GnnModel m = make_gnn_model_shapes(net->arch);
   m.normalisation = normalisation;
   const auto params = net->named_parameters();
-  for (auto& [name, values] : model_parameters(m)) {
+  for (const auto& [name, values, shape] : model_parameters(m)) {
     const torch::Tensor* t = params.find(name);
     if (!t) throw std::logic_error("the network has no parameter " + name);
     const torch::Tensor c = t->detach().contiguous().to(torch::kFloat32);
@@ -53,7 +53,7 @@ void load_model(GnnNetwork& net, const GnnModel& model) {
   GnnModel m = model;
   torch::NoGradGuard no_grad;
   auto params = net->named_parameters();
-  for (auto& [name, values] : model_parameters(m)) {
+  for (const auto& [name, values, shape] : model_parameters(m)) {
     torch::Tensor* t = params.find(name);
     if (!t || static_cast<std::size_t>(t->numel()) != values->size()) throw std::invalid_argument("parameter " + name + " does not fit the network");
     t->copy_(torch::from_blob(values->data(), t->sizes(), torch::kFloat32));

@@ -9,10 +9,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sstream>
 
+#include "core/random.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
+#include "io/text_file.hpp"
 #include "learn/gnn_network.hpp"
 #include "learn/training_data.hpp"
 
@@ -64,10 +65,7 @@ Errors evaluate(GnnNetwork& net, const std::vector<FrameSample>& frames, const G
 
 // What a checkpoint must match to be resumed.
 std::string fingerprint(const TrainOptions& o, const DatasetInfo& info) {
-  std::ifstream in(info.dir / "metadata.json");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", ss.str(), o.epochs, o.arch.width, o.arch.layers, o.arch.decoder_width,
+  return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", read_text_file(info.dir / "metadata.json"), o.epochs, o.arch.width, o.arch.layers, o.arch.decoder_width,
                      o.arch.r0_over_dx, o.arch.normalised_aggregation + 2 * o.arch.predict_increment, o.learning_rate, o.lr_step, o.lr_decay, o.batch_frames,
                      o.frame_stride) + fmt::format("|{}", o.seed);
 }
@@ -80,7 +78,7 @@ std::string path_with(const std::string& model, const std::string& suffix) {
 void shuffle(std::vector<std::size_t>& v, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   for (std::size_t i = v.size(); i > 1; --i) {
-    const std::size_t j = static_cast<std::size_t>((rng() >> 11) * 0x1.0p-53 * static_cast<double>(i));
+    const std::size_t j = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(i));
     std::swap(v[i - 1], v[j]);
   }
 }

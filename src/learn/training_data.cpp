@@ -32,17 +32,17 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
       s.previous_raw = torch::empty({n});
       s.interior = torch::empty({n});
       float* in = s.inputs.data_ptr<float>();
-      const double ps_max = frame_max_hydrostatic(t.p_s.data() + t.at(f, 0), t.n_fluid);
+      const double ps_max = frame_max_hydrostatic(t, f);
       for (std::int64_t i = 0; i < n; ++i) {
         const std::size_t k = t.at(f, static_cast<std::size_t>(i));
-        const float raw[kGnnInputs] = {t.u_star[2 * k], t.u_star[2 * k + 1], t.gamma[k], t.p_previous_dynamic[k]};
+        const auto raw = t.gnn_inputs(f, static_cast<std::size_t>(i));
         for (int c = 0; c < kGnnInputs; ++c) in[i * kGnnInputs + c] = (raw[c] - z.input_mean[c]) / z.input_std[c];
         const float base = arch.predict_increment ? t.p_previous_dynamic[k] : 0.0f;
         s.target.data_ptr<float>()[i] = (t.p_dynamic[k] - base - z.output_mean) / z.output_std;
         s.target_raw.data_ptr<float>()[i] = t.p_dynamic[k];
         s.previous_raw.data_ptr<float>()[i] = t.p_previous_dynamic[k];
         // Outliers (dataset_file.hpp) are neither learnt nor scored.
-        const bool outlier = is_pressure_outlier(t.p_dynamic[k], ps_max) || is_pressure_outlier(t.p_previous_dynamic[k], ps_max);
+        const bool outlier = is_outlier_particle(t, f, static_cast<std::size_t>(i), ps_max);
         s.loss_weight.data_ptr<float>()[i] = outlier ? 0.0f : wall_loss_weight(t.free_surface[k] != 0, t.wall_distance[k], info.dx);
         s.interior.data_ptr<float>()[i] = t.free_surface[k] || outlier ? 0.0f : 1.0f;
         s.outliers += outlier ? 1 : 0;
