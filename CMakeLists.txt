@@ -42,6 +42,7 @@ add_library(isph_core STATIC
   src/pressure/gnn/gnn_model.cpp
   src/pressure/gnn/gnn_graph.cpp
   src/pressure/gnn/gnn_inference.cpp
+  src/pressure/gnn/gnn_pressure.cpp
   src/cases/case_config.cpp
   src/cases/case_schema.cpp
   src/cases/scene_builder.cpp

@@ -28,6 +28,10 @@ expect too_many_particles "max_particles" "$base" --set resolution.dx=0.00002
 expect unknown_set_key "unknown key" "$base" --set solver.sheme=cq
 expect missing_file "cannot open" "$work/no_such_case.toml"
 expect resume_without_checkpoint "no checkpoint" "$base" --resume
+expect unknown_pressure_mode "unknown pressure mode 'magic'" "$base" --set solver.pressure=magic
+expect gnn_without_model "needs a model file" "$base" --set solver.pressure=hybrid
+expect missing_model "$work/no_such_model.h5: no such file" "$base" --set solver.pressure=gnn --set solver.model="$work/no_such_model.h5"
+expect negative_gnn_start "solver.gnn_start: must not be negative" "$base" --set solver.pressure=gnn --set solver.model=m.h5 --set solver.gnn_start=-1
 slosh="$cases/sloshing_zhang_s32.toml"; wave="$cases/solitary_wave_zhang_s33.toml"; semi="$cases/dam_break_semicircle.toml"
 expect zero_omega "motion.omega_ratio: must be positive" "$slosh" --set motion.omega_ratio=0
 sed 's/^omega_ratio = .*/omega = -1.0/' "$slosh" > "$work/negative_omega.toml"

@@ -6,7 +6,9 @@
 #     baselines, predicting zero (relative error 1) and the previous step's p - p_s;
 #  3. a training run killed after a checkpoint and resumed ends with the same metrics;
 #  4. `isph model info` prints the record, and the Python rebuild of the network (tools/gnn_model.py,
-#     PyTorch) reproduces the C++ inference engine on a test frame.
+#     PyTorch) reproduces the C++ inference engine on a test frame;
+#  5. the solver runs with that model in every pressure mode (tests/gnn_modes.sh), and refuses model
+#     files that are not one or were trained for other inputs.
 set -eu
 isph=$1; cases=$2; tools=$3
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -84,6 +86,8 @@ echo "resumed training identical to the uninterrupted one"
 "$isph" model predict "$work/model/full.h5" --data "$work/full" --trajectory 00001 --frame 20 --out "$work/predict.csv"
 /usr/bin/python3 "$tools/gnn_model.py" "$work/model/full.h5" --data "$work/full" --trajectory 00001 --frame 20 \
   --compare "$work/predict.csv" --tolerance 1e-5
+
+bash "$(dirname "$0")/gnn_modes.sh" "$isph" "$cases" "$work/model/full.h5" "$work/modes"
 
 # A model file that is not one is refused with exit 2, naming the file.
 echo "not a model" > "$work/bad.h5"

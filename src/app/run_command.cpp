@@ -43,6 +43,7 @@ std::vector<std::string> diagnostic_columns(const CaseConfig& c) {
   if (c.kind == CaseKind::sloshing) cols.insert(cols.end(), {"tank_x"});
   if (c.kind == CaseKind::solitary_wave) cols.insert(cols.end(), {"piston_x", "crest_x", "crest_height", "crest_x_analytical"});
   cols.insert(cols.end(), {"max_speed", "ppe_iterations"});
+  if (c.uses_gnn()) cols.insert(cols.end(), {"pressure_source", "gnn_residual"});
   return cols;
 }
 
@@ -62,6 +63,8 @@ class Run {
     sample_every_ = std::max<std::int64_t>(1, steps_for(config_.sample_interval, dt_));
     checkpoint_every_ = steps_for(config_.checkpoint_interval, dt_);
   }
+
+  const Simulation& simulation() const { return sim_; }
 
   void start_fresh() {
     fs::create_directories(out_ / "frames");
@@ -96,6 +99,7 @@ class Run {
       const StepReport report = sim_.step();
       const std::int64_t step = sim_.step_index();
       stats_.ppe_iterations_sum += report.ppe_iterations;
+      count_pressure(report, step, progress);
       stats_.wall_crossings += static_cast<std::int64_t>(report.wall_crossings);
       stats_.wall_penetration_max = std::max(stats_.wall_penetration_max, report.wall_penetration);
       const double cfl = report.max_speed * dt_ / sim_.kernel().h();
@@ -148,6 +152,23 @@ class Run {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // Counts where the step's pressure came from; every guard fallback is logged (the first
+  // kLoggedFallbacks on the terminal, all of them counted in summary.json).
+  void count_pressure(const StepReport& report, std::int64_t step, Progress& progress) {
+    static constexpr std::int64_t kLoggedFallbacks = 20;
+    stats_.pressure_seconds += report.pressure_seconds;
+    if (report.pressure_source == PressureSource::gnn) ++stats_.gnn_steps;
+    else ++stats_.ppe_steps;
+    if (report.pressure_source != PressureSource::guard_fallback) return;
+    if (++stats_.guard_fallbacks <= kLoggedFallbacks) {
+      progress.finish();
+      fmt::print(stderr, "guard: step {} (t = {:.4f} s): the GNN pressure's PPE residual {:.3g} exceeds "
+                         "solver.guard_residual = {:g} (previous pressure's: {:.3g}); solved by the PPE in {} iterations{}\n",
+                 step, sim_.time(), report.gnn_residual, config_.guard_residual, report.previous_residual, report.ppe_iterations,
+                 stats_.guard_fallbacks == kLoggedFallbacks ? " (further fallbacks are counted in summary.json only)" : "");
+    }
+  }
+
   void observe(const StepReport& report, bool sample, bool frame) {
     const bool profile = next_profile_ < config_.profile_times.size() &&
                          config_.profile_times[next_profile_] < sim_.time() + 0.5 * dt_;
@@ -174,6 +195,7 @@ class Run {
         row.insert(row.end(), {bodies[static_cast<int>(BodyId::piston)].x, c.x, c.height, reference_.crest_x(t)});
       }
       row.insert(row.end(), {d.max_speed, double(d.ppe_iterations)});
+      if (config_.uses_gnn()) row.insert(row.end(), {double(static_cast<int>(report.pressure_source)), report.gnn_residual});
       diagnostics_.row(t, row);
       if (initial_volume_ > 0.0)
         stats_.volume_error_max = std::max(stats_.volume_error_max, std::abs(d.volume - initial_volume_) / initial_volume_);
@@ -245,6 +267,16 @@ class Run {
     j["h_over_dx"] = config_.h_over_dx;
     j["scheme"] = config_.scheme;
     j["pressure_mode"] = config_.pressure;
+    if (config_.uses_gnn()) {
+      j["model"] = config_.model;
+      j["gnn_start"] = config_.gnn_start_time();
+      j["guard_residual"] = config_.guard_residual;
+    }
+    j["gnn_steps"] = stats_.gnn_steps;
+    j["ppe_steps"] = stats_.ppe_steps;
+    j["guard_fallbacks"] = stats_.guard_fallbacks;
+    j["pressure_seconds"] = stats_.pressure_seconds;
+    j["pressure_seconds_per_step"] = steps > 0 ? stats_.pressure_seconds / double(steps) : 0.0;
     j["linear_solver"] = config_.linear_solver;
     j["ppe_unconverged_steps"] = stats_.ppe_unconverged_steps;
     j["wall_crossings"] = stats_.wall_crossings;
@@ -256,7 +288,7 @@ class Run {
     const nlohmann::ordered_json analysis = analyse_run(config_, out_, piston ? piston->duration() : 0.0);
     for (auto it = analysis.begin(); it != analysis.end(); ++it) j[it.key()] = it.value();
     j["seconds_this_session"] = {{"neighbours", t.neighbours}, {"operators", t.operators},
-                                 {"ppe_assembly", t.assembly}, {"ppe_solve", t.solve}, {"rest", t.rest}};
+                                 {"ppe_assembly", t.assembly}, {"ppe_solve", t.solve}, {"gnn", t.gnn}, {"rest", t.rest}};
     write_atomically(out_ / "summary.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   }
 
@@ -306,6 +338,10 @@ int run_command(const RunOptions& options) {
   }
   try {
     Run run(o, config, fingerprint);
+    if (const Simulation& sim = run.simulation(); sim.gnn()) {
+      const std::string w = gnn_spacing_warning(sim.gnn()->record(), config.model, config.dx);
+      if (!w.empty()) fmt::print(stderr, "warning: {}\n", w);
+    }
     if (o.resume) {
       run.resume(checkpoint);
       if (!o.quiet) fmt::print(stderr, "resuming {} at step {} (t = {:.4f} s)\n", config.name, checkpoint.clock.step,
@@ -314,6 +350,9 @@ int run_command(const RunOptions& options) {
       run.start_fresh();
     }
     return run.loop();
+  } catch (const ModelFileError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

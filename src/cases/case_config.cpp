@@ -105,6 +105,9 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "analysis.error_end", c.error_end);
   get(r, root, "solver.scheme", c.scheme);
   get(r, root, "solver.pressure", c.pressure);
+  get(r, root, "solver.model", c.model);
+  get(r, root, "solver.gnn_start", c.gnn_start);
+  get(r, root, "solver.guard_residual", c.guard_residual);
   get(r, root, "solver.linear_solver", c.linear_solver);
   get(r, root, "solver.tolerance", c.tolerance);
   get(r, root, "solver.max_iterations", c.max_iterations);
@@ -148,8 +151,15 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (c.scheme != "conventional" && c.scheme != "cq")
     r.fail("solver.scheme", r.where(root, "solver.scheme"),
            fmt::format("unknown scheme '{}' (expected \"conventional\" or \"cq\")", c.scheme));
-  if (c.pressure != "ppe")
-    r.fail("solver.pressure", r.where(root, "solver.pressure"), fmt::format("unknown pressure mode '{}' (expected \"ppe\")", c.pressure));
+  if (c.pressure != "ppe" && c.pressure != "gnn" && c.pressure != "hybrid" && c.pressure != "gnn_warmstart")
+    r.fail("solver.pressure", r.where(root, "solver.pressure"),
+           fmt::format("unknown pressure mode '{}' (expected \"ppe\", \"gnn\", \"hybrid\" or \"gnn_warmstart\")", c.pressure));
+  if (c.uses_gnn() && c.model.empty())
+    r.fail("solver.model", r.where(root, "solver.pressure"),
+           fmt::format("pressure = \"{}\" needs a model file: set solver.model = \"PATH.h5\"", c.pressure));
+  if (root.at_path("solver.gnn_start").node() && !(c.gnn_start >= 0.0))
+    r.fail("solver.gnn_start", r.where(root, "solver.gnn_start"), "must not be negative");
+  if (!(c.guard_residual > 0.0)) r.fail("solver.guard_residual", r.where(root, "solver.guard_residual"), "must be positive");
   if (c.linear_solver != "bicgstab_ilu0" && c.linear_solver != "bicgstab_jacobi")
     r.fail("solver.linear_solver", r.where(root, "solver.linear_solver"),
            fmt::format("unknown linear solver '{}' (expected \"bicgstab_ilu0\" or \"bicgstab_jacobi\")", c.linear_solver));
@@ -375,6 +385,12 @@ int CaseConfig::wall_layers() const {
   return static_cast<int>(std::ceil(2.0 * h_over_dx - 1e-9));
 }
 
+double CaseConfig::gnn_start_time() const {
+  if (gnn_start >= 0.0) return gnn_start;
+  if (kind == CaseKind::dam_break) return 0.8 * std::sqrt(tank_length / gravity);
+  return 10.0 * time_step();
+}
+
 std::size_t CaseConfig::estimated_particles() const {
   const double nl = wall_layers();
   const double fluid = kind == CaseKind::dam_break ? std::round(column_width / dx) * std::round(column_height / dx)
@@ -412,6 +428,8 @@ CaseConfig parse_case(const std::string& text, const std::string& source, const 
     r.check_table(t ? *t : empty, section, schema::case_keys(), c.kind, section);
   }
   read_values(r, root, c);
+  if (!c.model.empty() && !overridden.count("solver.model") && std::filesystem::path(c.model).is_relative())
+    c.model = (std::filesystem::path(source).parent_path() / c.model).lexically_normal().string();
   if (c.name.empty()) c.name = std::filesystem::path(source).stem().string();
 
   validate_common(r, root, c);

@@ -72,7 +72,14 @@ struct CaseConfig {
   double error_start = 0.0, error_end = 0.0;
   // [solver]
   std::string scheme = "conventional";
+  // Pressure mode: "ppe" (the Poisson solve every step); "gnn" (the network's prediction from
+  // gnn_start on, unchecked); "hybrid" (the prediction, checked by the guard: where its relative
+  // PPE residual exceeds guard_residual the step is solved by the PPE from the prediction);
+  // "gnn_warmstart" (the PPE solved to its tolerance from the prediction as initial guess).
   std::string pressure = "ppe";
+  std::string model;         // the GNN model file (relative paths: to the case file's folder)
+  double gnn_start = -1.0;   // s; < 0: the family's default (gnn_start_time())
+  double guard_residual = 1.0;
   std::string linear_solver = "bicgstab_ilu0";
   double tolerance = 1e-6;
   int max_iterations = 2000;
@@ -87,6 +94,11 @@ struct CaseConfig {
   std::vector<std::string> warnings;
 
   double time_step() const { return dt > 0.0 ? dt : 0.1 * dx; }
+  bool uses_gnn() const { return pressure != "ppe"; }
+  // Simulated time from which the GNN modes use the network: gnn_start, or by default
+  // t sqrt(g/L) = 0.8 for a dam break (the paper's section 3.1, L the tank length) and ten steps
+  // for the wave cases, which start from rest (the network needs a PPE pressure to start from).
+  double gnn_start_time() const;
   int wall_layers() const;
   // Still-water level above the bottom (0 for a dam break): wave gauges report elevation above it.
   double still_water_level() const { return kind == CaseKind::dam_break ? 0.0 : water_depth; }

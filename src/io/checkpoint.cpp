@@ -9,7 +9,7 @@
 namespace isph {
 namespace {
 
-constexpr char kMagic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', '2'};
+constexpr char kMagic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', '3'};
 
 struct Writer {
   std::ostream& out;
@@ -70,6 +70,8 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     w.pod(c.probes_bytes); w.pod(c.diagnostics_bytes); w.pod(c.initial_volume);
     w.pod(c.stats.ppe_iterations_sum); w.pod(c.stats.ppe_unconverged_steps); w.pod(c.stats.volume_error_max);
     w.pod(c.stats.wall_crossings); w.pod(c.stats.cfl_max); w.pod(c.stats.wall_seconds);
+    w.pod(c.stats.wall_penetration_max); w.pod(c.stats.gnn_steps); w.pod(c.stats.ppe_steps);
+    w.pod(c.stats.guard_fallbacks); w.pod(c.stats.pressure_seconds);
     out.write(kMagic, sizeof(kMagic));  // trailer: the file is complete
   }, true);
 }
@@ -101,6 +103,8 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   r.pod(c.probes_bytes); r.pod(c.diagnostics_bytes); r.pod(c.initial_volume);
   r.pod(c.stats.ppe_iterations_sum); r.pod(c.stats.ppe_unconverged_steps); r.pod(c.stats.volume_error_max);
   r.pod(c.stats.wall_crossings); r.pod(c.stats.cfl_max); r.pod(c.stats.wall_seconds);
+  r.pod(c.stats.wall_penetration_max); r.pod(c.stats.gnn_steps); r.pod(c.stats.ppe_steps);
+  r.pod(c.stats.guard_fallbacks); r.pod(c.stats.pressure_seconds);
   in.read(magic, sizeof(magic));
   r.need(bool(in) && std::memcmp(magic, kMagic, sizeof(kMagic)) == 0);
   return c;

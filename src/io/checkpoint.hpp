@@ -20,6 +20,10 @@ struct RunStatistics {
   double cfl_max = 0.0;
   double wall_penetration_max = 0.0;  // m, before the wall contact correction
   double wall_seconds = 0.0;  // spent before the checkpoint
+  // Pressure modes: steps whose pressure the network gave, steps the PPE solved (before
+  // gnn_start, warm-started, guard fallbacks), guard fallbacks alone, seconds of the pressure stage.
+  std::int64_t gnn_steps = 0, ppe_steps = 0, guard_fallbacks = 0;
+  double pressure_seconds = 0.0;
 };
 
 struct Checkpoint {

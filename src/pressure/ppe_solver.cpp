@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace isph {
@@ -22,12 +23,17 @@ PpeSolver::PpeSolver(PpeSolverParameters params) : params_(params) {
 }
 
 void PpeSolver::clamp_fluid_tension(const Particles& particles) {
+  const std::size_t rows = system_.unknowns(), nf = particles.n_fluid;
+  for (std::size_t r = 0; r < rows; ++r)
+    if (system_.particle_of(r) < nf) x_[r] = std::max(x_[r], 0.0);
+  walls_from_fluid(particles);
+}
+
+void PpeSolver::walls_from_fluid(const Particles& particles) {
+  // Wall rows refer to fluid unknowns only: solve each for its wall pressure again (Eq. 20).
   const CsrMatrix& a = system_.matrix();
   const std::vector<double>& b = system_.rhs();
   const std::size_t rows = a.rows, nf = particles.n_fluid;
-  for (std::size_t r = 0; r < rows; ++r)
-    if (system_.particle_of(r) < nf) x_[r] = std::max(x_[r], 0.0);
-  // Wall rows refer to fluid unknowns only: solve each for its wall pressure again (Eq. 20).
   for (std::size_t r = 0; r < rows; ++r) {
     if (system_.particle_of(r) < nf) continue;
     double s = b[r];
@@ -37,29 +43,65 @@ void PpeSolver::clamp_fluid_tension(const Particles& particles) {
   }
 }
 
-PpeSolveReport PpeSolver::solve(const PpeInputs& in, Particles& particles) {
-  using clock = std::chrono::steady_clock;
-  PpeSolveReport report;
-  const auto t0 = clock::now();
-  system_.assemble(in);
+void PpeSolver::gather(const Particles& particles) {
   const std::size_t rows = system_.unknowns();
   x_.resize(rows);
   for (std::size_t r = 0; r < rows; ++r) x_[r] = particles.p[system_.particle_of(r)];
-  const auto t1 = clock::now();
-  preconditioner_->setup(system_.matrix());
-  report.stats = krylov_.solve(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(),
-                               params_.tolerance, params_.max_iterations);
-  if (params_.clamp_negative) clamp_fluid_tension(particles);
+}
+
+void PpeSolver::scatter(Particles& particles) const {
   const std::size_t n = particles.size();
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t r = system_.row_of(i);
     particles.p[i] = r == PpeSystem::no_row ? 0.0 : x_[r];
   }
-  const auto t2 = clock::now();
-  report.unknowns = rows;
-  report.assembly_seconds = std::chrono::duration<double>(t1 - t0).count();
-  report.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
+}
+
+double PpeSolver::assemble(const PpeInputs& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  system_.assemble(in);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+PpeSolveReport PpeSolver::solve_assembled(Particles& particles) {
+  PpeSolveReport report;
+  const auto t0 = std::chrono::steady_clock::now();
+  gather(particles);
+  preconditioner_->setup(system_.matrix());
+  report.stats = krylov_.solve(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(),
+                               params_.tolerance, params_.max_iterations);
+  if (params_.clamp_negative) clamp_fluid_tension(particles);
+  scatter(particles);
+  report.unknowns = system_.unknowns();
+  report.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
+}
+
+PpeSolveReport PpeSolver::solve(const PpeInputs& in, Particles& particles) {
+  const double assembly = assemble(in);
+  PpeSolveReport report = solve_assembled(particles);
+  report.assembly_seconds = assembly;
+  return report;
+}
+
+void PpeSolver::complete_from_fluid(Particles& particles) {
+  gather(particles);
+  if (params_.clamp_negative) clamp_fluid_tension(particles);
+  else walls_from_fluid(particles);
+  scatter(particles);
+}
+
+double PpeSolver::relative_residual(const Particles& particles) {
+  gather(particles);
+  const CsrMatrix& a = system_.matrix();
+  const std::vector<double>& b = system_.rhs();
+  const std::size_t rows = a.rows;
+  r_.resize(rows);
+  a.multiply(x_.data(), r_.data());
+  for (std::size_t i = 0; i < rows; ++i) r_[i] = b[i] - r_[i];
+  const double bnorm = std::sqrt(dot(b.data(), b.data(), rows));
+  if (rows == 0 || bnorm == 0.0) return 0.0;
+  return std::sqrt(dot(r_.data(), r_.data(), rows)) / bnorm;
 }
 
 }  // namespace isph

@@ -38,17 +38,36 @@ class PpeSolver {
  public:
   explicit PpeSolver(PpeSolverParameters params);
 
+  // assemble() then solve_assembled().
   PpeSolveReport solve(const PpeInputs& in, Particles& particles);
+
+  // The steps of solve(), for a pressure that comes from elsewhere (the GNN modes):
+  // assembles the system at the current positions; its assembly time is returned.
+  double assemble(const PpeInputs& in);
+  // Solves the assembled system from the pressure now in `particles` as the initial guess.
+  PpeSolveReport solve_assembled(Particles& particles);
+  // Takes the fluid pressure now in `particles` as the fluid part of the solution: zero where the
+  // system prescribes it (free surface, floating groups), tension clamped where configured, and
+  // the wall pressure of Eq. (20) from that fluid pressure.
+  void complete_from_fluid(Particles& particles);
+  // ||b - A x|| / ||b|| of the pressure now in `particles`, the solver's own residual measure
+  // (one sparse product). 0 where b = 0.
+  double relative_residual(const Particles& particles);
+
   const PpeSystem& system() const { return system_; }
+  const PpeSolverParameters& parameters() const { return params_; }
 
  private:
+  void gather(const Particles& particles);  // x_ from the particles' pressure
+  void scatter(Particles& particles) const;  // the particles' pressure from x_
   void clamp_fluid_tension(const Particles& particles);
+  void walls_from_fluid(const Particles& particles);
 
   PpeSolverParameters params_;
   PpeSystem system_;
   std::unique_ptr<Preconditioner> preconditioner_;
   BiCgStab krylov_;
-  std::vector<double> x_;
+  std::vector<double> x_, r_;
 };
 
 }  // namespace isph

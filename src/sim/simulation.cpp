@@ -54,6 +54,10 @@ Simulation::Simulation(const CaseConfig& config)
       viscosity_(viscosity_parameters(config)),
       ppe_(ppe_parameters(config)),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
+  if (config.uses_gnn()) {
+    gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
+    gnn_start_ = config.gnn_start_time();
+  }
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
@@ -178,13 +182,8 @@ StepReport Simulation::step() {
   const std::vector<double>& laplacian = cq_scheme_ ? cq_.laplacian_coefficients() : lap_;
   const PpeInputs in{P, list_, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
   if (record_) p_previous_.assign(P.p.begin(), P.p.end());
-  const PpeSolveReport solve = ppe_.solve(in, P);
-  timings_.assembly += solve.assembly_seconds;
-  timings_.solve += solve.solve_seconds;
+  solve_pressure(in, report);
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
-  report.ppe_iterations = solve.stats.iterations;
-  report.ppe_residual = solve.stats.relative_residual;
-  report.ppe_converged = solve.stats.converged;
   if (record_) fill_record(p_previous_);
   t0 = clock_type::now();
   if (cq_scheme_) cq_.gradient(ctx, P.p.data(), gx_.data(), gy_.data());
@@ -221,6 +220,66 @@ StepReport Simulation::step() {
   report.wall_crossings = count_wall_crossings(P, scene_.solids, bodies);
   timings_.rest += seconds_since(t0);
   return report;
+}
+
+void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
+  Particles& P = particles_;
+  const double before = timings_.pressure();
+  const double t_next = static_cast<double>(clock_.step + 1) * dt_;
+  const auto take = [&](const PpeSolveReport& solve) {
+    timings_.solve += solve.solve_seconds;
+    report.ppe_iterations = solve.stats.iterations;
+    report.ppe_residual = solve.stats.relative_residual;
+    report.ppe_converged = solve.stats.converged;
+  };
+  if (!gnn_ || t_next < gnn_start_ - 0.5 * dt_) {
+    const PpeSolveReport solve = ppe_.solve(in, P);
+    timings_.assembly += solve.assembly_seconds;
+    take(solve);
+    report.pressure_source = PressureSource::ppe;
+  } else {
+    // The system is assembled in every mode: it gives gamma, the free-surface and floating rows,
+    // the wall rows of Eq. (20) and the guard's residual.
+    timings_.assembly += ppe_.assemble(in);
+    p_before_gnn_.assign(P.p.begin(), P.p.end());
+    const GnnPressureTimings g0 = gnn_->timings();
+    gnn_->predict(P, us_.data(), vs_.data(), ppe_.system().gamma());
+    const GnnPressureTimings g1 = gnn_->timings();
+    timings_.gnn += (g1.graph - g0.graph) + (g1.forward - g0.forward);
+    auto t0 = clock_type::now();
+    ppe_.complete_from_fluid(P);
+    report.gnn_residual = ppe_.relative_residual(P);
+    timings_.gnn += seconds_since(t0);
+    report.pressure_source = PressureSource::gnn;
+    // A solve from the prediction that breaks down (BiCGSTAB can, from a poor guess) or stops
+    // short is repeated from the previous step's pressure, the PPE's own initial guess.
+    const auto solve_from_prediction = [&] {
+      PpeSolveReport solve = ppe_.solve_assembled(P);
+      if (!solve.stats.converged) {
+        const int spent = solve.stats.iterations;
+        std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
+        const double seconds = solve.solve_seconds;
+        solve = ppe_.solve_assembled(P);
+        solve.stats.iterations += spent;
+        solve.solve_seconds += seconds;
+      }
+      take(solve);
+    };
+    if (config_.pressure == "gnn_warmstart") {
+      solve_from_prediction();
+      report.pressure_source = PressureSource::gnn_warmstart;
+    } else if (config_.pressure == "hybrid" && !(report.gnn_residual <= config_.guard_residual)) {
+      // The fallback starts from whichever of the prediction and the previous pressure has the
+      // smaller residual: a rejected prediction is often the worse start (README, hybrid solver).
+      const std::vector<double> predicted(P.p.begin(), P.p.end());
+      std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
+      report.previous_residual = ppe_.relative_residual(P);
+      if (report.gnn_residual < report.previous_residual) std::copy(predicted.begin(), predicted.end(), P.p.begin());
+      solve_from_prediction();
+      report.pressure_source = PressureSource::guard_fallback;
+    }
+  }
+  report.pressure_seconds = timings_.pressure() - before;
 }
 
 void Simulation::fill_record(const std::vector<double>& p_previous) {

@@ -10,6 +10,7 @@
 // Neighbour lists are built with a skin and rebuilt when a particle has moved half the skin;
 // fluid particles are reordered by cell every `reorder_interval` steps.
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,13 +28,24 @@
 #include "physics/shifting.hpp"
 #include "physics/viscosity.hpp"
 #include "physics/wall_contact.hpp"
+#include "pressure/gnn/gnn_pressure.hpp"
 #include "pressure/ppe_solver.hpp"
 
 namespace isph {
 
 struct StepTimings {
-  double neighbours = 0, operators = 0, assembly = 0, solve = 0, rest = 0;
-  double total() const { return neighbours + operators + assembly + solve + rest; }
+  double neighbours = 0, operators = 0, assembly = 0, solve = 0, gnn = 0, rest = 0;
+  double total() const { return neighbours + operators + assembly + solve + gnn + rest; }
+  // The pressure stage: the PPE's assembly and solve, or the network's graph, forward pass and guard.
+  double pressure() const { return assembly + solve + gnn; }
+};
+
+// Where a step's pressure came from.
+enum class PressureSource {
+  ppe,             // the PPE solve (pressure = "ppe", or before gnn_start)
+  gnn,             // the network's prediction
+  guard_fallback,  // the network's prediction failed the guard; the PPE solved from it
+  gnn_warmstart,   // the PPE solved from the network's prediction (pressure = "gnn_warmstart")
 };
 
 struct StepReport {
@@ -45,6 +57,10 @@ struct StepReport {
   std::size_t wall_contacts = 0;   // fluid particles whose velocity the wall condition corrected
   double wall_penetration = 0.0;   // deepest a fluid particle got into a solid before the correction [m]
   std::size_t operator_fallbacks = 0;  // cq scheme: interior fluid particles whose fit was rejected
+  PressureSource pressure_source = PressureSource::ppe;
+  double gnn_residual = 0.0;     // relative PPE residual of the network's prediction (0 if none)
+  double previous_residual = 0.0;  // that of the previous step's pressure (guard fallbacks only)
+  double pressure_seconds = 0.0;  // the pressure stage of this step
 };
 
 // The inputs and the result of one pressure solve, particle by particle in the simulation's
@@ -66,6 +82,7 @@ struct SimulationClock {
 
 class Simulation {
  public:
+  // With a GNN pressure mode, reads config.model (ModelFileError naming the file and the problem).
   explicit Simulation(const CaseConfig& config);
 
   StepReport step();
@@ -86,6 +103,7 @@ class Simulation {
   double lattice_sum() const { return lattice_sum_; }
   double gravity_y() const { return gravity_y_; }
   const StepTimings& timings() const { return timings_; }
+  const GnnPressure* gnn() const { return gnn_.get(); }
 
   // Bins the particles at their current positions for point queries (probes). Changes no state.
   const NeighbourSearch& search_at_current_positions();
@@ -102,6 +120,8 @@ class Simulation {
   // Puts the wall particles where their bodies are at time t, with the bodies' velocity and acceleration.
   void place_walls(double t);
   void fill_record(const std::vector<double>& p_previous);
+  // The pressure at r* by the configured mode; fills the report's PPE and pressure fields.
+  void solve_pressure(const PpeInputs& in, StepReport& report);
 
   CaseConfig config_;
   Particles particles_;
@@ -119,6 +139,8 @@ class Simulation {
   FreeSurfaceDetector detector_;
   HydrostaticReference hydrostatic_;
   PpeSolver ppe_;
+  std::unique_ptr<GnnPressure> gnn_;  // the GNN modes only
+  double gnn_start_ = 0.0;
   ParticleShifting shifting_;
   SimulationClock clock_;
   StepTimings timings_;
@@ -128,7 +150,7 @@ class Simulation {
 
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
-  std::vector<double> scratch_d_, p_previous_;
+  std::vector<double> scratch_d_, p_previous_, p_before_gnn_;
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;

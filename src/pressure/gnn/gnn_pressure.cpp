@@ -1,0 +1,51 @@
+#include "pressure/gnn/gnn_pressure.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace isph {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+GnnPressure::GnnPressure(const std::string& model_path, double dx)
+    : record_(read_model_file(model_path)),
+      r0_(record_.model.arch.r0_over_dx * dx),
+      engine_(record_.model) {}
+
+void GnnPressure::predict(Particles& P, const double* u_star, const double* v_star, const std::vector<double>& gamma) {
+  const std::size_t nf = P.n_fluid;
+  auto t0 = std::chrono::steady_clock::now();
+  build_gnn_graph(P.x.data(), P.y.data(), nf, r0_, record_.model.arch.normalised_aggregation, graph_);
+  timings_.graph += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  inputs_.resize(nf * kGnnInputs);
+  outputs_.resize(nf);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    float* f = &inputs_[i * kGnnInputs];
+    f[0] = static_cast<float>(u_star[i]);
+    f[1] = static_cast<float>(v_star[i]);
+    f[2] = static_cast<float>(i < gamma.size() ? gamma[i] : 0.0);
+    f[3] = static_cast<float>(P.p[i] - P.p_s[i]);
+  }
+  engine_.run(inputs_.data(), graph_, outputs_.data());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) P.p[i] = static_cast<double>(outputs_[i]) + P.p_s[i];
+  timings_.forward += seconds_since(t0);
+}
+
+std::string gnn_spacing_warning(const ModelRecord& record, const std::string& model_path, double dx) {
+  if (record.dx <= 0.0 || std::abs(record.dx - dx) <= 1e-3 * dx) return "";
+  return fmt::format("{} was trained at dx = {} m and this run has dx = {} m: its inputs (u*, gamma, p - p_s) "
+                     "and the graph it was trained on differ at another spacing, so expect larger errors",
+                     model_path, record.dx, dx);
+}
+
+}  // namespace isph

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# The pressure modes with a trained model (MODEL, trained at dx = 0.04 m on dam breaks by
+# cli_generate_train.sh), on a dam break of the same family at the same dx:
+#  - "gnn": the network gives the pressure from gnn_start on, the run stays stable and keeps its
+#    volume, and summary.json counts the steps of each kind;
+#  - "hybrid" with the default guard: the network takes steps, and the guard keeps the total
+#    energy from growing (the unguarded network adds energy after the impact);
+#  - "hybrid" with an unreachable guard_residual: every network step falls back to the PPE, which
+#    then gives the PPE run's pressure to within its tolerance (same sensor pressure);
+#  - "gnn_warmstart": the PPE converges every step from the prediction;
+#  - model files that are missing, not HDF5, or trained for other inputs: exit 2, the file named,
+#    no output written.
+set -eu
+isph=$1; cases=$2; model=$3; work=$4
+mkdir -p "$work"
+base=(run "$cases/dam_break_zhang_s31.toml" --set resolution.dx=0.04 --set geometry.tank_length=1.7
+      --set geometry.column_width=0.5 --set geometry.column_height=0.6 --set solver.scheme=cq
+      --set time.end=0.6 --set solver.model="$model" --set solver.gnn_start=0.2 --quiet)
+summary() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(' '.join(str(j[k]) for k in sys.argv[2:]))" "$@"; }
+
+"$isph" "${base[@]}" --set solver.pressure=ppe --out "$work/ppe"
+"$isph" "${base[@]}" --set solver.pressure=gnn --out "$work/gnn"
+"$isph" "${base[@]}" --set solver.pressure=hybrid --out "$work/guarded" 2> /dev/null
+"$isph" "${base[@]}" --set solver.pressure=hybrid --set solver.guard_residual=1e-12 --out "$work/hybrid" 2> "$work/hybrid.log"
+"$isph" "${base[@]}" --set solver.pressure=gnn_warmstart --out "$work/warm"
+
+read -r steps gnn ppe fallbacks mode <<< "$(summary "$work/gnn/summary.json" steps gnn_steps ppe_steps guard_fallbacks pressure_mode)"
+dt=$(summary "$work/gnn/summary.json" dt)
+# Steps before gnn_start = 0.2 s use the PPE: t_{n+1} = (n + 1) dt < 0.2 - dt / 2.
+before=$(awk -v dt="$dt" 'BEGIN { n = 0; while ((n + 1) * dt < 0.2 - 0.5 * dt) n++; print n }')
+echo "gnn: $steps steps, $gnn by the network, $ppe by the PPE ($before before gnn_start), $fallbacks fallbacks"
+[ "$mode" = gnn ] && [ "$ppe" -eq "$before" ] && [ "$gnn" -eq $((steps - before)) ] && [ "$fallbacks" -eq 0 ] ||
+  { echo "the gnn run's step counts are wrong"; exit 1; }
+read -r status volume <<< "$(summary "$work/gnn/summary.json" status volume_error_max)"
+# The PPE keeps the volume of this case within a few per cent at dx = 0.04 (the regression tests);
+# a network pressure that lets particles bunch or fly apart shows as a larger change.
+awk -v v="$volume" -v s="$status" 'BEGIN { exit !(s == "ok" && v < 0.05) }' || { echo "gnn run: status $status, volume error $volume"; exit 1; }
+grep -q "pressure_source,gnn_residual" "$work/gnn/diagnostics.csv"
+# Before the impact (t < 0.4 s) the flow is gravity-driven: a pressure within the model's test
+# error (about 10 %) moves the front by far less than that; 2 % of the PPE's front is a loose bound.
+/usr/bin/python3 - "$work/ppe/diagnostics.csv" "$work/gnn/diagnostics.csv" <<'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1]))); b = list(csv.DictReader(open(sys.argv[2])))
+worst = max(abs(float(x["front_x"]) - float(y["front_x"])) / float(x["front_x"])
+            for x, y in zip(a, b) if float(x["time"]) < 0.4)
+print(f"gnn vs PPE before the impact: front differs by at most {100 * worst:.2f} %")
+sys.exit(0 if worst < 0.02 else 1)
+PY
+
+# A dam break loses energy. At this coarse dx the PPE's discretisation lets the total rise by
+# about 1.6 % before the impact; the guarded hybrid may exceed the PPE run's largest total energy
+# by at most 1 % of the initial (the unguarded network adds about 15 % after the impact).
+read -r gnn fallbacks <<< "$(summary "$work/guarded/summary.json" gnn_steps guard_fallbacks)"
+/usr/bin/python3 - "$work/guarded/diagnostics.csv" "$work/gnn/diagnostics.csv" "$work/ppe/diagnostics.csv" "$gnn" "$fallbacks" <<'PY'
+import csv, sys
+def growth(path):
+    rows = list(csv.DictReader(open(path)))
+    e0 = float(rows[0]["total_energy"])
+    return max(float(r["total_energy"]) for r in rows) / e0
+g, u, p = growth(sys.argv[1]), growth(sys.argv[2]), growth(sys.argv[3])
+print(f"largest total energy over the initial: PPE {p:.3f}, hybrid (default guard: {sys.argv[4]} network "
+      f"steps, {sys.argv[5]} fallbacks) {g:.3f}, unguarded gnn {u:.3f}")
+sys.exit(0 if g < p + 0.01 and int(sys.argv[4]) > 0 else 1)
+PY
+
+read -r gnn ppe fallbacks <<< "$(summary "$work/hybrid/summary.json" gnn_steps ppe_steps guard_fallbacks)"
+echo "hybrid with an unreachable guard: $gnn network steps, $ppe PPE steps, $fallbacks fallbacks"
+[ "$gnn" -eq 0 ] && [ "$fallbacks" -eq $((steps - before)) ] || { echo "every network step should have fallen back"; exit 1; }
+grep -q "^guard: step" "$work/hybrid.log" || { echo "fallbacks were not logged"; exit 1; }
+# Solved to the same tolerance (1e-6) from another initial guess, the flow is the PPE run's until
+# its own sensitivity amplifies the differences: the kinetic energy agrees closely to the end.
+/usr/bin/python3 - "$work/ppe/diagnostics.csv" "$work/hybrid/diagnostics.csv" <<'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1]))); b = list(csv.DictReader(open(sys.argv[2])))
+pairs = [(float(x["kinetic_energy"]), float(y["kinetic_energy"])) for x, y in zip(a, b)]
+scale = max(p for p, _ in pairs)
+worst = max(abs(p - q) for p, q in pairs) / scale
+print(f"hybrid-with-fallbacks vs PPE: kinetic energy differs by at most {worst:.2e} of its largest value")
+sys.exit(0 if len(a) == len(b) and worst < 1e-3 else 1)
+PY
+
+read -r unconverged gnn ppe <<< "$(summary "$work/warm/summary.json" ppe_unconverged_steps gnn_steps ppe_steps)"
+[ "$unconverged" -eq 0 ] && [ "$gnn" -eq 0 ] && [ "$ppe" -eq "$steps" ] || { echo "gnn_warmstart: $unconverged unconverged, $gnn network steps"; exit 1; }
+echo "gnn_warmstart: the PPE converged every step"
+
+# Model files that cannot be used.
+echo "not a model" > "$work/not_a_model.h5"
+/usr/bin/python3 - "$model" "$work/other_inputs.h5" <<'PY'
+import shutil, sys, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    f.attrs["inputs"] = "u_star,v_star,gamma,density"
+PY
+for case in "missing.h5:no such file" "not_a_model.h5:not an HDF5 file" "other_inputs.h5:the model's inputs are"; do
+  file=${case%%:*}; pattern=${case#*:}
+  set +e
+  "$isph" "${base[@]}" --set solver.pressure=hybrid --set solver.model="$work/$file" --out "$work/bad_$file" 2> "$work/bad.log"; rc=$?
+  set -e
+  [ $rc -eq 2 ] && grep -q "$file" "$work/bad.log" && grep -q "$pattern" "$work/bad.log" && [ ! -e "$work/bad_$file" ] ||
+    { echo "model $file: exit $rc, expected 2 naming the file and '$pattern', no output"; cat "$work/bad.log"; exit 1; }
+  echo "ok   $file: $(head -n1 "$work/bad.log")"
+done
