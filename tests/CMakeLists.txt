@@ -18,6 +18,7 @@ add_executable(isph_physics_tests
   test_dam_break.cpp
   test_wave_cases.cpp
   test_dataset.cpp
+  test_pressure_modes.cpp
 )
 target_link_libraries(isph_physics_tests PRIVATE isph_core GTest::gtest_main)
 target_compile_definitions(isph_physics_tests PRIVATE

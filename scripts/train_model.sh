@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Reproduces a shipped model: generates its training data, trains it, and writes
+# models/NAME.h5 with its record (models/NAME.md, models/NAME.training.csv).
+#   scripts/train_model.sh dam_break_s31 | sloshing_s32 | solitary_wave_s33 [--data DIR] [--jobs N]
+# The data go to data/NAME (or DIR); both steps resume where they stopped when rerun.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+name=${1:-}; shift || true
+data=""; jobs=$(nproc)
+while [ $# -gt 0 ]; do
+  case $1 in
+    --data) data=$2; shift 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
+    *) echo "error: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+# The training options of each shipped model (chosen by measured test error: README).
+case $name in
+  dam_break_s31) options=(--epochs 30 --frame-stride 2 --target increment) ;;
+  sloshing_s32) options=(--epochs 8 --frame-stride 4 --target increment) ;;
+  solitary_wave_s33) options=(--epochs 12 --frame-stride 2 --target increment) ;;
+  *) echo "error: unknown model '$name' (expected dam_break_s31, sloshing_s32 or solitary_wave_s33)" >&2; exit 2 ;;
+esac
+spec=sweeps/$name.toml
+data=${data:-data/$name}
+./scripts/build.sh
+isph=build/isph
+"$isph" generate "$spec" --out "$data" --jobs "$jobs"
+mkdir -p models
+"$isph" train --data "$data" --out "models/$name.h5" "${options[@]}" --resume
+{
+  echo "# Model $name"
+  echo
+  echo "Reproduce: \`scripts/train_model.sh $name\` (generate, then train; both resumable)."
+  echo
+  echo "- training data: \`$isph generate $spec --out $data --jobs N\` (the spec states dx, cases and frames)"
+  echo "- training: \`$isph train --data $data --out models/$name.h5 ${options[*]}\`"
+  echo "- program version: $("$isph" --version)"
+  echo "- training log: \`models/$name.training.csv\` (epoch, losses, test relative L2, persistence, learning rate, seconds)"
+  echo
+  echo "## \`isph model info models/$name.h5\`"
+  echo
+  echo '```'
+  "$isph" model info "models/$name.h5"
+  echo '```'
+} > "models/$name.md.tmp"
+mv "models/$name.md.tmp" "models/$name.md"
+echo "wrote models/$name.h5, models/$name.md, models/$name.training.csv"
