@@ -202,7 +202,7 @@ def against_cq(runs, column, t_max=None, source="diagnostics.csv"):
 
 
 def semicircle_metrics(runs, case_dir, cfg):
-    L = 4.0
+    L = 2.0  # the paper's L: the distance from the left wall to the semicircle's centre
     t_max = 1.3 * np.sqrt(L / G)
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
     for k, (s, d) in enumerate(runs.items()):

@@ -55,6 +55,8 @@ Simulation::Simulation(const CaseConfig& config)
       ppe_(ppe_parameters(config)),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) {
+    mode_ = config.pressure == "gnn" ? PressureMode::gnn
+            : config.pressure == "hybrid" ? PressureMode::hybrid : PressureMode::gnn_warmstart;
     gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
     gnn_start_ = config.gnn_start_time();
   }
@@ -253,29 +255,30 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     report.pressure_source = PressureSource::gnn;
     // A solve from the prediction that breaks down (BiCGSTAB can, from a poor guess) or stops
     // short is repeated from the previous step's pressure, the PPE's own initial guess.
-    const auto solve_from_prediction = [&] {
+    const auto solve_from = [&](bool from_prediction) {
       PpeSolveReport solve = ppe_.solve_assembled(P);
-      if (!solve.stats.converged) {
+      if (!solve.stats.converged && from_prediction) {
         const int spent = solve.stats.iterations;
-        std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
         const double seconds = solve.solve_seconds;
+        std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
         solve = ppe_.solve_assembled(P);
         solve.stats.iterations += spent;
         solve.solve_seconds += seconds;
       }
       take(solve);
     };
-    if (config_.pressure == "gnn_warmstart") {
-      solve_from_prediction();
+    if (mode_ == PressureMode::gnn_warmstart) {
+      solve_from(true);
       report.pressure_source = PressureSource::gnn_warmstart;
-    } else if (config_.pressure == "hybrid" && !(report.gnn_residual <= config_.guard_residual)) {
+    } else if (mode_ == PressureMode::hybrid && !(report.gnn_residual <= config_.guard_residual)) {
       // The fallback starts from whichever of the prediction and the previous pressure has the
-      // smaller residual: a rejected prediction is often the worse start (README, hybrid solver).
-      const std::vector<double> predicted(P.p.begin(), P.p.end());
+      // smaller residual: a rejected prediction is often the worse start (README, ISPH_GNN).
+      p_predicted_.assign(P.p.begin(), P.p.end());
       std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
       report.previous_residual = ppe_.relative_residual(P);
-      if (report.gnn_residual < report.previous_residual) std::copy(predicted.begin(), predicted.end(), P.p.begin());
-      solve_from_prediction();
+      const bool from_prediction = report.gnn_residual < report.previous_residual;
+      if (from_prediction) std::copy(p_predicted_.begin(), p_predicted_.end(), P.p.begin());
+      solve_from(from_prediction);
       report.pressure_source = PressureSource::guard_fallback;
     }
   }
