@@ -41,6 +41,10 @@ class SweepProgress {
     ++done_;
     if (clock_type::now() - last_ > std::chrono::seconds(30)) print_overall();
   }
+  void case_failed(const std::string& name, const std::string& why) {
+    std::lock_guard lock(mutex_);
+    fmt::print(stderr, "warning: {} {}\n", name, why);
+  }
   void case_done(const std::string& name, std::size_t particles, double seconds) {
     std::lock_guard lock(mutex_);
     if (quiet_) return;
@@ -117,7 +121,7 @@ int generate_command(const GenerateOptions& o) {
   std::vector<const SweepCase*> pending;
   std::size_t done_frames = 0;
   for (const auto& c : cases) {
-    if (fs::exists(traj_dir / (case_name(c) + ".h5"))) done_frames += spec.frames;
+    if (fs::exists(traj_dir / (case_name(c) + ".h5")) || fs::exists(diverged_marker(out, c))) done_frames += spec.frames;
     else pending.push_back(&c);
   }
   if (!o.quiet) {
@@ -152,6 +156,12 @@ int generate_command(const GenerateOptions& o) {
         }
         fs::rename(tmp, file);
         progress.case_done(case_name(c), t.particles, std::chrono::duration<double>(clock_type::now() - t0).count());
+      } catch (const TrajectoryDiverged& e) {
+        // A case whose simulation diverges is left out (and listed in metadata.json), so that one
+        // unstable draw does not stop the sweep; a rerun does not retry it.
+        write_atomically(diverged_marker(out, c), [&](std::ostream& s) { s << e.what(); });
+        progress.case_failed(case_name(c), fmt::format("{} ({}); left out of the dataset", e.what(),
+                                                       nlohmann::ordered_json(c.parameters).dump()));
       } catch (const std::exception& e) {
         std::lock_guard lock(error_mutex);
         if (!failed) error = fmt::format("{} ({}): {}", case_name(c), nlohmann::ordered_json(c.parameters).dump(), e.what());

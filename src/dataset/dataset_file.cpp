@@ -10,6 +10,7 @@
 #include "dataset/trajectory.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/text_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -74,13 +75,17 @@ double frame_max_hydrostatic(const Trajectory& t, std::size_t frame) {
   return m;
 }
 
+fs::path diverged_marker(const fs::path& dir, const SweepCase& c) {
+  return dir / "trajectories" / fmt::format("{}_{:05d}.diverged", c.split, c.index);
+}
+
 bool dataset_complete(const fs::path& dir) {
   return fs::exists(dir / "metadata.json") && fs::exists(dir / "train.h5") && fs::exists(dir / "test.h5");
 }
 
 void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases, const fs::path& dir, bool quiet) {
   Statistics stats;
-  nlohmann::ordered_json splits;
+  nlohmann::ordered_json splits, diverged = nlohmann::ordered_json::array();
   double dt = 0.0;
   for (const char* split : {"train", "test"}) {
     const fs::path file = dir / (std::string(split) + ".h5"), tmp = file.string() + ".tmp";
@@ -91,6 +96,11 @@ void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases
         if (c.split != split) continue;
         const std::string name = fmt::format("{:05d}", c.index);
         const fs::path src = dir / "trajectories" / fmt::format("{}_{}.h5", split, name);
+        const fs::path marker = diverged_marker(dir, c);
+        if (fs::exists(marker)) {
+          diverged.push_back({{"split", split}, {"group", name}, {"parameters", c.parameters}, {"reason", read_text_file(marker)}});
+          continue;
+        }
         const Trajectory t = read_trajectory(open_hdf5_file(src.string()));
         write_trajectory(f.create_group(name), t);
         if (std::string(split) == "train") stats.add(t);
@@ -123,6 +133,7 @@ void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases
                         {"p_previous_dynamic", stats.in[3].json()}, {"p_dynamic", stats.out.json()},
                         {"p_dynamic_increment", stats.increment.json()}};
   m["trajectories"] = splits;
+  m["diverged"] = diverged;  // cases whose simulation diverged, left out of the dataset
   write_atomically(dir / "metadata.json", [&](std::ostream& s) { s << m.dump(1) << "\n"; });
 }
 

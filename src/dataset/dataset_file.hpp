@@ -37,6 +37,9 @@ inline bool is_outlier_particle(const Trajectory& t, std::size_t frame, std::siz
 }
 
 bool dataset_complete(const std::filesystem::path& dir);
+// DIR/trajectories/<split>_<index>.diverged: written (with the reason) where a case's simulation
+// diverged; the case is then left out of the dataset and listed under "diverged" in metadata.json.
+std::filesystem::path diverged_marker(const std::filesystem::path& dir, const SweepCase& c);
 // Writes DIR/train.h5, DIR/test.h5 (each via .tmp and a rename) from DIR/trajectories/*.h5, then
 // DIR/metadata.json.
 void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases, const std::filesystem::path& dir, bool quiet);

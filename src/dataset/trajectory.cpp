@@ -82,7 +82,7 @@ Trajectory record_trajectory(const CaseConfig& config, int frames, double interv
     sim.record_pressure_steps(&record);
     sim.step();
     sim.record_pressure_steps(nullptr);
-    if (auto bad = sim.check_state()) throw std::runtime_error(fmt::format("diverged at t = {:.4f} s: {}", sim.time(), *bad));
+    if (auto bad = sim.check_state()) throw TrajectoryDiverged(fmt::format("diverged at t = {:.4f} s: {}", sim.time(), *bad));
     store_frame(sim, record, static_cast<std::size_t>(f), t);
     if (progress) progress(f + 1);
   }

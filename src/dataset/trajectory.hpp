@@ -15,6 +15,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,13 @@ struct Trajectory {
 
 // Runs `config` and records `frames` pressure solves, the first at the first step whose solve
 // time reaches `interval`, then every `interval`. `progress(frame)` is called after each frame.
-// Throws std::runtime_error if the simulation diverges.
+// The case's simulation diverged (NaN, a particle out of the domain) before its last frame.
+class TrajectoryDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws TrajectoryDiverged if the simulation diverges.
 Trajectory record_trajectory(const CaseConfig& config, int frames, double interval,
                              const std::function<void(int)>& progress = {});
 
