@@ -1,13 +1,29 @@
 #!/usr/bin/env bash
-# The main job: builds, runs the Lobovsky H = 300 mm dam break at H/dx = 60 to t sqrt(g/H) = 8,
-# and plots sensor-1 pressure against the experiment (out/dam_break_lobovsky_h300/sensor1.png).
+# The main job: builds, runs the Lobovsky H = 300 mm dam break to t sqrt(g/H) = 8 twice at the
+# shipped dam-break model's spacing (dx = 0.01 m, H/dx = 30) -- with the PPE (ISPH_CQ) and with the
+# hybrid ISPH_GNN (the model in place of the PPE, guarded) -- and plots sensor-1 pressure of both
+# against the experiment: out/dam_break_lobovsky_h300/sensor1.png. Extra arguments go to both runs.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh || exit 1
+case=cases/dam_break_lobovsky_h300.toml
 out=out/dam_break_lobovsky_h300
-./build/isph run cases/dam_break_lobovsky_h300.toml --out "$out" "$@"
-rc=$?
-if [ -f "$out/probes.csv" ]; then
-  /usr/bin/python3 tools/plot_lobovsky.py "$out" ../shared/reference "$out/sensor1.png" || rc=${rc:-1}
+model=models/dam_break_s31.h5
+common=(--set resolution.dx=0.01 --set solver.scheme=cq --set solver.model="$model")
+rc=0
+echo "== ISPH_CQ (PPE)"
+./build/isph run "$case" --out "$out/ppe" "${common[@]}" --set solver.pressure=ppe "$@" || rc=$?
+echo "== ISPH_GNN (hybrid: $model, guarded by the PPE residual)"
+./build/isph run "$case" --out "$out/hybrid" "${common[@]}" --set solver.pressure=hybrid "$@" || rc=$?
+if [ -f "$out/ppe/probes.csv" ] && [ -f "$out/hybrid/probes.csv" ]; then
+  /usr/bin/python3 tools/plot_lobovsky.py --reference ../shared/reference --out "$out/sensor1.png" \
+    "$out/ppe=ISPH_CQ (PPE)" "$out/hybrid=ISPH_GNN (hybrid)" || rc=${rc:-1}
+  /usr/bin/python3 - "$out" <<'PY' || rc=1
+import json, sys
+for name in ("ppe", "hybrid"):
+    s = json.load(open(f"{sys.argv[1]}/{name}/summary.json"))
+    print(f"{name}: {s['status']}, {s['steps']} steps in {s['wall_seconds']:.1f} s; pressure {s['pressure_seconds_per_step'] * 1e3:.2f} ms/step; "
+          f"{s['gnn_steps']} steps by the network, {s['ppe_steps']} by the PPE ({s['guard_fallbacks']} guard fallbacks)")
+PY
 fi
 exit $rc

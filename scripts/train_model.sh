@@ -16,9 +16,9 @@ while [ $# -gt 0 ]; do
 done
 # The training options of each shipped model (chosen by measured test error: README).
 case $name in
-  dam_break_s31) options=(--epochs 30 --frame-stride 2 --target increment) ;;
-  sloshing_s32) options=(--epochs 8 --frame-stride 4 --target increment) ;;
-  solitary_wave_s33) options=(--epochs 12 --frame-stride 2 --target increment) ;;
+  dam_break_s31) options=(--epochs 20 --frame-stride 4 --target pressure) ;;
+  sloshing_s32) options=(--epochs 8 --frame-stride 4 --target pressure) ;;
+  solitary_wave_s33) options=(--epochs 8 --frame-stride 4 --target pressure) ;;
   *) echo "error: unknown model '$name' (expected dam_break_s31, sloshing_s32 or solitary_wave_s33)" >&2; exit 2 ;;
 esac
 spec=sweeps/$name.toml
