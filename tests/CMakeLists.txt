@@ -40,4 +40,5 @@ set_tests_properties(cli_generalisation PROPERTIES TIMEOUT 600)
 add_test(NAME cli_generate_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_train.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases ${CMAKE_SOURCE_DIR}/tools)
 set_tests_properties(cli_generate_train PROPERTIES TIMEOUT 600)
 add_test(NAME cli_validation_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_validation_report.sh ${CMAKE_SOURCE_DIR}/tools $<TARGET_FILE:isph>)
-set_tests_properties(cli_validation_report PROPERTIES TIMEOUT 900)
+# The longest test: started first, beside the others.
+set_tests_properties(cli_validation_report PROPERTIES TIMEOUT 900 COST 10000)
