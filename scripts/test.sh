@@ -9,5 +9,6 @@ cd build
 # test several times (measured here: the suite took 96 s this way against 359 s with two threads
 # per test, and on a loaded CI machine 2195 s with one timeout). The tests that compare thread
 # counts set their own.
+jobs=$(nproc)  # before the export: nproc honours OMP_NUM_THREADS
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
-ctest --output-on-failure -j"$(nproc)"
+ctest --output-on-failure -j"$jobs"
