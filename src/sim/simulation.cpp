@@ -244,11 +244,8 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     // the wall rows of Eq. (20) and the guard's residual.
     timings_.assembly += ppe_.assemble(in);
     p_before_gnn_.assign(P.p.begin(), P.p.end());
-    const GnnPressureTimings g0 = gnn_->timings();
+    const auto t0 = clock_type::now();
     gnn_->predict(P, us_.data(), vs_.data(), ppe_.system().gamma());
-    const GnnPressureTimings g1 = gnn_->timings();
-    timings_.gnn += (g1.graph - g0.graph) + (g1.forward - g0.forward);
-    auto t0 = clock_type::now();
     ppe_.complete_from_fluid(P);
     report.gnn_residual = ppe_.relative_residual(P);
     timings_.gnn += seconds_since(t0);

@@ -2,17 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 
 namespace isph {
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 GnnPressure::GnnPressure(const std::string& model_path, double dx)
     : record_(read_model_file(model_path)),
@@ -21,10 +13,7 @@ GnnPressure::GnnPressure(const std::string& model_path, double dx)
 
 void GnnPressure::predict(Particles& P, const double* u_star, const double* v_star, const std::vector<double>& gamma) {
   const std::size_t nf = P.n_fluid;
-  auto t0 = std::chrono::steady_clock::now();
   build_gnn_graph(P.x.data(), P.y.data(), nf, r0_, record_.model.arch.normalised_aggregation, graph_);
-  timings_.graph += seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
   inputs_.resize(nf * kGnnInputs);
   outputs_.resize(nf);
 #pragma omp parallel for schedule(static)
@@ -38,7 +27,6 @@ void GnnPressure::predict(Particles& P, const double* u_star, const double* v_st
   engine_.run(inputs_.data(), graph_, outputs_.data());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) P.p[i] = static_cast<double>(outputs_[i]) + P.p_s[i];
-  timings_.forward += seconds_since(t0);
 }
 
 std::string gnn_spacing_warning(const ModelRecord& record, const std::string& model_path, double dx) {

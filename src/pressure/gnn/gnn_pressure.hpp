@@ -13,10 +13,6 @@
 
 namespace isph {
 
-struct GnnPressureTimings {
-  double graph = 0.0, forward = 0.0;  // seconds, summed over the calls
-};
-
 class GnnPressure {
  public:
   // Reads the model file (ModelFileError naming the file and the problem). `dx` is the run's
@@ -29,7 +25,6 @@ class GnnPressure {
   void predict(Particles& particles, const double* u_star, const double* v_star, const std::vector<double>& gamma);
 
   const ModelRecord& record() const { return record_; }
-  const GnnPressureTimings& timings() const { return timings_; }
 
  private:
   ModelRecord record_;
@@ -37,7 +32,6 @@ class GnnPressure {
   GnnInference engine_;
   GnnGraph graph_;
   std::vector<float> inputs_, outputs_;
-  GnnPressureTimings timings_;
 };
 
 // A warning where the model was trained at another particle spacing than the run's (empty if not).
