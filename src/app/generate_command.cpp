@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "core/stopwatch.hpp"
 #include "dataset/dataset_file.hpp"
 #include "dataset/sweep_spec.hpp"
 #include "dataset/trajectory.hpp"
@@ -155,7 +156,7 @@ int generate_command(const GenerateOptions& o) {
           write_trajectory(f, t);
         }
         fs::rename(tmp, file);
-        progress.case_done(case_name(c), t.particles, std::chrono::duration<double>(clock_type::now() - t0).count());
+        progress.case_done(case_name(c), t.particles, seconds_since(t0));
       } catch (const TrajectoryDiverged& e) {
         // A case whose simulation diverges is left out (and listed in metadata.json), so that one
         // unstable draw does not stop the sweep; a rerun does not retry it.

@@ -11,6 +11,7 @@
 #include "app/progress.hpp"
 #include "app/run_analysis.hpp"
 #include "cases/case_config.hpp"
+#include "core/stopwatch.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv_writer.hpp"
@@ -122,7 +123,7 @@ class Run {
       }
       if (const auto why = sim_.check_state()) {
         progress.finish();
-        elapsed_ = stats_.wall_seconds + seconds(t0);
+        elapsed_ = stats_.wall_seconds + seconds_since(t0);
         probes_.flush();
         diagnostics_.flush();
         write_pvd(out_ / "particles.pvd", frames_);
@@ -134,13 +135,13 @@ class Run {
       const bool last = step == total_steps_;
       observe(report, last || step % sample_every_ == 0, last || (frame_every_ > 0 && step % frame_every_ == 0));
       if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0 && !last) {
-        elapsed_ = stats_.wall_seconds + seconds(t0);
+        elapsed_ = stats_.wall_seconds + seconds_since(t0);
         checkpoint();
       }
       progress.update(sim_.time(), step);
     }
     progress.finish();
-    elapsed_ = stats_.wall_seconds + seconds(t0);
+    elapsed_ = stats_.wall_seconds + seconds_since(t0);
     probes_.flush();
     diagnostics_.flush();
     write_summary("ok", "");
@@ -148,10 +149,6 @@ class Run {
   }
 
  private:
-  static double seconds(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
   // Counts where the step's pressure came from; every guard fallback is logged (the first
   // kLoggedFallbacks on the terminal, all of them counted in summary.json).
   void count_pressure(const StepReport& report, std::int64_t step, Progress& progress) {

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "core/random.hpp"
+#include "core/stopwatch.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 #include "io/text_file.hpp"
@@ -23,7 +24,6 @@ namespace isph::learn {
 namespace {
 
 using clock_type = std::chrono::steady_clock;
-double since(clock_type::time_point t0) { return std::chrono::duration<double>(clock_type::now() - t0).count(); }
 
 torch::Tensor weighted_loss(const torch::Tensor& prediction, const FrameSample& s) {
   return (s.loss_weight * (prediction - s.target).square()).sum() / s.loss_weight.sum().clamp_min(1e-12);
@@ -98,7 +98,7 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
     for (const auto& s : *set) outliers += s.outliers;
   if (!o.quiet)
     fmt::print(stderr, "{} train and {} test frames loaded in {:.1f} s; {} particle values left out as pressure outliers\n", train_frames.size(),
-               test_frames.size(), since(t_load), outliers);
+               test_frames.size(), seconds_since(t_load), outliers);
 
   torch::manual_seed(o.seed);
   GnnNetwork net(o.arch);
@@ -157,7 +157,7 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
     train_loss = sum / std::max<std::size_t>(batches, 1);
     if (!std::isfinite(train_loss)) throw std::runtime_error(fmt::format("the training loss is not finite at epoch {}", epoch));
     test = evaluate(net, test_frames, z);
-    const double seconds = since(t0);
+    const double seconds = seconds_since(t0);
     log_lines.push_back(fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.3e},{:.2f}", epoch, train_loss, test.loss, test.rel_l2,
                                     test.persistence_rel_l2, lr, seconds));
     write_atomically(log_path, [&](std::ostream& s) { for (const auto& l : log_lines) s << l << "\n"; });

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/stopwatch.hpp"
+
 namespace isph {
 
 LinearSolverKind parse_linear_solver(const std::string& name) {
@@ -60,7 +62,7 @@ void PpeSolver::scatter(Particles& particles) const {
 double PpeSolver::assemble(const PpeInputs& in) {
   const auto t0 = std::chrono::steady_clock::now();
   system_.assemble(in);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return seconds_since(t0);
 }
 
 PpeSolveReport PpeSolver::solve_assembled(Particles& particles) {
@@ -73,7 +75,7 @@ PpeSolveReport PpeSolver::solve_assembled(Particles& particles) {
   if (params_.clamp_negative) clamp_fluid_tension(particles);
   scatter(particles);
   report.unknowns = system_.unknowns();
-  report.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.solve_seconds = seconds_since(t0);
   return report;
 }
 

@@ -5,13 +5,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/stopwatch.hpp"
+
 namespace isph {
 namespace {
 
 using clock_type = std::chrono::steady_clock;
-double seconds_since(clock_type::time_point t0) {
-  return std::chrono::duration<double>(clock_type::now() - t0).count();
-}
 
 PpeSolverParameters ppe_parameters(const CaseConfig& c) {
   PpeSolverParameters p;
