@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: builds, runs the Lobovsky H = 300 mm dam break to t sqrt(g/H) = 8 twice at the
 # shipped dam-break model's spacing (dx = 0.01 m, H/dx = 30) -- with the PPE (ISPH_CQ) and with the
-# hybrid ISPH_GNN (the model in place of the PPE, guarded) -- and plots sensor-1 pressure of both
+# hybrid ISPH_GNN (the model's prediction, eight PPE-solver iterations after it, guarded) -- and plots sensor-1 pressure of both
 # against the experiment: out/dam_break_lobovsky_h300/sensor1.png. Extra arguments go to both runs.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +13,7 @@ common=(--set resolution.dx=0.01 --set solver.scheme=cq --set solver.model="$mod
 rc=0
 echo "== ISPH_CQ (PPE)"
 ./build/isph run "$case" --out "$out/ppe" "${common[@]}" --set solver.pressure=ppe "$@" || rc=$?
-echo "== ISPH_GNN (hybrid: $model, guarded by the PPE residual)"
+echo "== ISPH_GNN (hybrid: $model, corrected by 8 PPE-solver iterations, guarded by the PPE residual)"
 ./build/isph run "$case" --out "$out/hybrid" "${common[@]}" --set solver.pressure=hybrid "$@" || rc=$?
 if [ -f "$out/ppe/probes.csv" ] && [ -f "$out/hybrid/probes.csv" ]; then
   /usr/bin/python3 tools/plot_lobovsky.py --reference ../shared/reference --out "$out/sensor1.png" \
@@ -22,8 +22,8 @@ if [ -f "$out/ppe/probes.csv" ] && [ -f "$out/hybrid/probes.csv" ]; then
 import json, sys
 for name in ("ppe", "hybrid"):
     s = json.load(open(f"{sys.argv[1]}/{name}/summary.json"))
-    print(f"{name}: {s['status']}, {s['steps']} steps in {s['wall_seconds']:.1f} s; pressure {s['pressure_seconds_per_step'] * 1e3:.2f} ms/step; "
-          f"{s['gnn_steps']} steps by the network, {s['ppe_steps']} by the PPE ({s['guard_fallbacks']} guard fallbacks)")
+    print(f"{name}: {s['status']}, {s['steps']} steps in {s['wall_seconds']:.1f} s; pressure {s['pressure_seconds_per_step'] * 1e3:.2f} ms/step "
+          f"({s['ppe_iterations_mean']:.1f} PPE-solver iterations); {s['gnn_steps']} steps by the network, {s['ppe_steps']} by the PPE ({s['guard_fallbacks']} guard fallbacks)")
 PY
 fi
 exit $rc

@@ -3,11 +3,15 @@
 # cli_generate_train.sh), on a dam break of the same family at the same dx:
 #  - "gnn": the network gives the pressure from gnn_start on, the run stays stable and keeps its
 #    volume, and summary.json counts the steps of each kind;
-#  - "hybrid" with the default guard: the network takes steps, and the guard keeps the total
-#    energy from growing (the unguarded network adds energy after the impact);
+#  - "hybrid" with the default guard and no correction iterations: the network takes steps, and
+#    the guard keeps the total energy from growing (the unguarded network adds energy after the
+#    impact);
 #  - "hybrid" with an unreachable guard_residual: every network step falls back to the PPE, which
 #    then gives the PPE run's pressure to within its tolerance (same sensor pressure);
 #  - "gnn_warmstart": the PPE converges every step from the prediction;
+#  - "gnn" with correction_iterations: the few PPE-solver iterations after each prediction keep
+#    the total energy from growing, which the uncorrected network does not;
+#  - "ppe_truncated" allowed as many iterations as the PPE: the PPE run itself, to the last bit;
 #  - model files that are missing, not HDF5, or trained for other inputs: exit 2, the file named,
 #    no output written.
 set -eu
@@ -20,9 +24,11 @@ summary() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1]))
 
 "$isph" "${base[@]}" --set solver.pressure=ppe --out "$work/ppe"
 "$isph" "${base[@]}" --set solver.pressure=gnn --out "$work/gnn"
-"$isph" "${base[@]}" --set solver.pressure=hybrid --out "$work/guarded" 2> /dev/null
+"$isph" "${base[@]}" --set solver.pressure=hybrid --set solver.correction_iterations=0 --out "$work/guarded" 2> /dev/null
 "$isph" "${base[@]}" --set solver.pressure=hybrid --set solver.guard_residual=1e-12 --out "$work/hybrid" 2> "$work/hybrid.log"
 "$isph" "${base[@]}" --set solver.pressure=gnn_warmstart --out "$work/warm"
+"$isph" "${base[@]}" --set solver.pressure=gnn --set solver.correction_iterations=8 --out "$work/corrected"
+"$isph" "${base[@]}" --set solver.pressure=ppe_truncated --set solver.correction_iterations=2000 --out "$work/truncated"
 
 read -r steps gnn ppe fallbacks mode <<< "$(summary "$work/gnn/summary.json" steps gnn_steps ppe_steps guard_fallbacks pressure_mode)"
 dt=$(summary "$work/gnn/summary.json" dt)
@@ -82,6 +88,27 @@ PY
 read -r unconverged gnn ppe <<< "$(summary "$work/warm/summary.json" ppe_unconverged_steps gnn_steps ppe_steps)"
 [ "$unconverged" -eq 0 ] && [ "$gnn" -eq 0 ] && [ "$ppe" -eq "$steps" ] || { echo "gnn_warmstart: $unconverged unconverged, $gnn network steps"; exit 1; }
 echo "gnn_warmstart: the PPE converged every step"
+
+# Eight iterations of the PPE solver after each prediction remove the particle-scale residual the
+# network leaves: the unguarded, corrected network may then exceed the PPE run's largest total
+# energy by at most 1 % of the initial, the bound the guard meets above.
+read -r gnn iterations <<< "$(summary "$work/corrected/summary.json" gnn_steps ppe_iterations_mean)"
+/usr/bin/python3 - "$work/corrected/diagnostics.csv" "$work/gnn/diagnostics.csv" "$work/ppe/diagnostics.csv" "$gnn" "$iterations" <<'PY'
+import csv, sys
+def growth(path):
+    rows = list(csv.DictReader(open(path)))
+    return max(float(r["total_energy"]) for r in rows) / float(rows[0]["total_energy"])
+c, u, p = growth(sys.argv[1]), growth(sys.argv[2]), growth(sys.argv[3])
+print(f"largest total energy over the initial: PPE {p:.3f}, gnn with 8 correction iterations {c:.3f} "
+      f"({sys.argv[4]} network steps, {float(sys.argv[5]):.1f} iterations a step), uncorrected gnn {u:.3f}")
+sys.exit(0 if c < p + 0.01 and int(sys.argv[4]) > 0 else 1)
+PY
+# ppe_truncated takes over at gnn_start from the previous pressure, as the PPE does; allowed the
+# PPE's max_iterations it stops at the PPE's tolerance, so the runs must agree bit for bit.
+read -r mode ppe <<< "$(summary "$work/truncated/summary.json" pressure_mode ppe_steps)"
+[ "$mode" = ppe_truncated ] && [ "$ppe" -eq "$steps" ] && cmp -s "$work/ppe/probes.csv" "$work/truncated/probes.csv" ||
+  { echo "ppe_truncated with the PPE's iteration limit differs from the PPE run"; exit 1; }
+echo "ppe_truncated (2000 iterations): the PPE run's probes to the last bit"
 
 # Model files that cannot be used.
 echo "not a model" > "$work/not_a_model.h5"

@@ -31,15 +31,18 @@ std::string write_model(const std::string& name, bool increment, float output_me
 
 struct Outcome {
   double max_speed = 0.0;
-  std::int64_t steps = 0, gnn_steps = 0, fallbacks = 0;
+  std::int64_t steps = 0, gnn_steps = 0, fallbacks = 0, truncated_steps = 0;
+  double residual_max = 0.0;  // of the pressure the network path gave, after any correction
 };
 
-Outcome run_still_water(const std::string& mode, const std::string& model, double seconds) {
+// correction: iterations of the PPE solver after each prediction (0: the network's answer itself).
+Outcome run_still_water(isph::PressureMode mode, const std::string& model, double seconds, int correction = 0) {
   const double d = 0.2, dx = 0.01, width = 0.4;
   isph::CaseConfig c = isph::test::dam_break_config(width, 0.3, width, d, dx, seconds);
   c.pressure = mode;
   c.model = model;
   c.gnn_start = 0.0;
+  c.correction_iterations = correction;
   isph::Simulation sim(c);
   Outcome o;
   o.steps = std::lround(seconds / sim.dt());
@@ -52,6 +55,8 @@ Outcome run_still_water(const std::string& mode, const std::string& model, doubl
     o.max_speed = std::max(o.max_speed, r.max_speed);
     o.gnn_steps += r.pressure_source == isph::PressureSource::gnn;
     o.fallbacks += r.pressure_source == isph::PressureSource::guard_fallback;
+    o.truncated_steps += r.pressure_source == isph::PressureSource::ppe_truncated;
+    o.residual_max = std::max(o.residual_max, r.gnn_residual);
   }
   return o;
 }
@@ -62,13 +67,13 @@ const double kAtRest = 0.01 * std::sqrt(9.81 * 0.2);
 }  // namespace
 
 TEST(PressureModes, PersistenceNetworkKeepsStillWaterAtRest) {
-  const Outcome o = run_still_water("gnn", write_model("persistence", true, 0.0f), 0.5);
+  const Outcome o = run_still_water(isph::PressureMode::gnn, write_model("persistence", true, 0.0f), 0.5);
   EXPECT_EQ(o.gnn_steps, o.steps);
   EXPECT_LT(o.max_speed, kAtRest);
 }
 
 TEST(PressureModes, HydrostaticNetworkKeepsStillWaterAtRest) {
-  const Outcome o = run_still_water("hybrid", write_model("hydrostatic", false, 0.0f), 0.5);
+  const Outcome o = run_still_water(isph::PressureMode::hybrid, write_model("hydrostatic", false, 0.0f), 0.5);
   EXPECT_EQ(o.gnn_steps + o.fallbacks, o.steps);
   EXPECT_GT(o.gnn_steps, 0);
   EXPECT_LT(o.max_speed, kAtRest);
@@ -76,7 +81,7 @@ TEST(PressureModes, HydrostaticNetworkKeepsStillWaterAtRest) {
 
 TEST(PressureModes, GuardCatchesAWrongNetworkEveryStep) {
   // p - p_s = 1e5 Pa everywhere: 50 times the hydrostatic pressure at the bottom.
-  const Outcome o = run_still_water("hybrid", write_model("offset", false, 1.0e5f), 0.5);
+  const Outcome o = run_still_water(isph::PressureMode::hybrid, write_model("offset", false, 1.0e5f), 0.5);
   EXPECT_EQ(o.gnn_steps, 0);
   EXPECT_EQ(o.fallbacks, o.steps);
   EXPECT_LT(o.max_speed, kAtRest);
@@ -84,6 +89,24 @@ TEST(PressureModes, GuardCatchesAWrongNetworkEveryStep) {
 
 TEST(PressureModes, UnguardedWrongNetworkIsNotHydrostatic) {
   // The same network without the guard: the test above can fail.
-  const Outcome o = run_still_water("gnn", write_model("offset_unguarded", false, 1.0e5f), 0.05);
+  const Outcome o = run_still_water(isph::PressureMode::gnn, write_model("offset_unguarded", false, 1.0e5f), 0.05);
   EXPECT_GT(o.max_speed, kAtRest);
+}
+
+TEST(PressureModes, TruncatedPpeKeepsStillWaterAtRest) {
+  // Two iterations a step from the previous (hydrostatic) pressure: the truncated baseline holds
+  // still water as the full PPE does, so its pressure path (walls, clamp, free surface) is whole.
+  const Outcome o = run_still_water(isph::PressureMode::ppe_truncated, "", 0.5, 2);
+  EXPECT_EQ(o.truncated_steps, o.steps);
+  EXPECT_LT(o.max_speed, kAtRest);
+}
+
+TEST(PressureModes, CorrectionIterationsReduceTheWrongNetworksResidual) {
+  // The 1e5 Pa-off network's residual is about 50 times that of p = 0 (the guard rejects it on
+  // every step above); forty PPE-solver iterations from it must bring it below the guard's 1.
+  const std::string model = write_model("offset_corrected", false, 1.0e5f);
+  const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.01);
+  const Outcome corrected = run_still_water(isph::PressureMode::gnn, model, 0.01, 40);
+  EXPECT_GT(raw.residual_max, 1.0);
+  EXPECT_LT(corrected.residual_max, 1.0);
 }

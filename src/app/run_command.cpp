@@ -44,7 +44,7 @@ std::vector<std::string> diagnostic_columns(const CaseConfig& c) {
   if (c.kind == CaseKind::sloshing) cols.insert(cols.end(), {"tank_x"});
   if (c.kind == CaseKind::solitary_wave) cols.insert(cols.end(), {"piston_x", "crest_x", "crest_height", "crest_x_analytical"});
   cols.insert(cols.end(), {"max_speed", "ppe_iterations"});
-  if (c.uses_gnn()) cols.insert(cols.end(), {"pressure_source", "gnn_residual"});
+  if (c.departs_from_ppe()) cols.insert(cols.end(), {"pressure_source", "gnn_residual", "previous_residual"});
   return cols;
 }
 
@@ -192,7 +192,7 @@ class Run {
         row.insert(row.end(), {bodies[static_cast<int>(BodyId::piston)].x, c.x, c.height, reference_.crest_x(t)});
       }
       row.insert(row.end(), {d.max_speed, double(d.ppe_iterations)});
-      if (config_.uses_gnn()) row.insert(row.end(), {double(static_cast<int>(report.pressure_source)), report.gnn_residual});
+      if (config_.departs_from_ppe()) row.insert(row.end(), {double(static_cast<int>(report.pressure_source)), report.gnn_residual, report.previous_residual});
       diagnostics_.row(t, row);
       if (initial_volume_ > 0.0)
         stats_.volume_error_max = std::max(stats_.volume_error_max, std::abs(d.volume - initial_volume_) / initial_volume_);
@@ -263,12 +263,13 @@ class Run {
     j["dt"] = dt_;
     j["h_over_dx"] = config_.h_over_dx;
     j["scheme"] = config_.scheme;
-    j["pressure_mode"] = config_.pressure;
-    if (config_.uses_gnn()) {
-      j["model"] = config_.model;
+    j["pressure_mode"] = to_string(config_.pressure);
+    if (config_.uses_gnn()) j["model"] = config_.model;
+    if (config_.departs_from_ppe()) {
       j["gnn_start"] = config_.gnn_start_time();
-      j["guard_residual"] = config_.guard_residual;
+      j["correction_iterations"] = config_.correction_iterations_used();
     }
+    if (config_.pressure == PressureMode::hybrid) j["guard_residual"] = config_.guard_residual;
     j["gnn_steps"] = stats_.gnn_steps;
     j["ppe_steps"] = stats_.ppe_steps;
     j["guard_fallbacks"] = stats_.guard_fallbacks;

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "analysis/sloshing_linear.hpp"
 #include "analysis/solitary_wave.hpp"
@@ -104,10 +105,15 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "analysis.error_start", c.error_start);
   get(r, root, "analysis.error_end", c.error_end);
   get(r, root, "solver.scheme", c.scheme);
-  get(r, root, "solver.pressure", c.pressure);
+  std::string pressure = to_string(c.pressure);
+  get(r, root, "solver.pressure", pressure);
+  if (!parse_pressure_mode(pressure, c.pressure))
+    r.fail("solver.pressure", r.where(root, "solver.pressure"),
+           fmt::format("unknown pressure mode '{}' (expected {})", pressure, pressure_mode_names()));
   get(r, root, "solver.model", c.model);
   get(r, root, "solver.gnn_start", c.gnn_start);
   get(r, root, "solver.guard_residual", c.guard_residual);
+  get(r, root, "solver.correction_iterations", c.correction_iterations);
   get(r, root, "solver.linear_solver", c.linear_solver);
   get(r, root, "solver.tolerance", c.tolerance);
   get(r, root, "solver.max_iterations", c.max_iterations);
@@ -151,15 +157,21 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (c.scheme != "conventional" && c.scheme != "cq")
     r.fail("solver.scheme", r.where(root, "solver.scheme"),
            fmt::format("unknown scheme '{}' (expected \"conventional\" or \"cq\")", c.scheme));
-  if (c.pressure != "ppe" && c.pressure != "gnn" && c.pressure != "hybrid" && c.pressure != "gnn_warmstart")
-    r.fail("solver.pressure", r.where(root, "solver.pressure"),
-           fmt::format("unknown pressure mode '{}' (expected \"ppe\", \"gnn\", \"hybrid\" or \"gnn_warmstart\")", c.pressure));
   if (c.uses_gnn() && c.model.empty())
     r.fail("solver.model", r.where(root, "solver.pressure"),
-           fmt::format("pressure = \"{}\" needs a model file: set solver.model = \"PATH.h5\"", c.pressure));
+           fmt::format("pressure = \"{}\" needs a model file: set solver.model = \"PATH.h5\"", to_string(c.pressure)));
   if (root.at_path("solver.gnn_start").node() && !(c.gnn_start >= 0.0))
     r.fail("solver.gnn_start", r.where(root, "solver.gnn_start"), "must not be negative");
   if (!(c.guard_residual > 0.0)) r.fail("solver.guard_residual", r.where(root, "solver.guard_residual"), "must be positive");
+  const bool correction_given = root.at_path("solver.correction_iterations").node() != nullptr;
+  if (correction_given && c.correction_iterations < 0)
+    r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"), "must not be negative");
+  else if (c.pressure == PressureMode::ppe_truncated && c.correction_iterations_used() == 0)
+    r.fail("solver.correction_iterations", r.where(root, "solver.pressure"),
+           "pressure = \"ppe_truncated\" needs solver.correction_iterations >= 1");
+  else if (c.correction_iterations_used() > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
+    r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"),
+           fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
   if (c.linear_solver != "bicgstab_ilu0" && c.linear_solver != "bicgstab_jacobi")
     r.fail("solver.linear_solver", r.where(root, "solver.linear_solver"),
            fmt::format("unknown linear solver '{}' (expected \"bicgstab_ilu0\" or \"bicgstab_jacobi\")", c.linear_solver));
@@ -383,6 +395,35 @@ const char* to_string(CaseKind k) {
 int CaseConfig::wall_layers() const {
   // Enough layers to fill the kernel support (2h) of a fluid particle half a spacing from the wall.
   return static_cast<int>(std::ceil(2.0 * h_over_dx - 1e-9));
+}
+
+namespace {
+constexpr std::pair<const char*, PressureMode> kPressureModes[] = {
+    {"ppe", PressureMode::ppe},
+    {"gnn", PressureMode::gnn},
+    {"hybrid", PressureMode::hybrid},
+    {"gnn_warmstart", PressureMode::gnn_warmstart},
+    {"ppe_truncated", PressureMode::ppe_truncated},
+};
+}  // namespace
+
+bool parse_pressure_mode(const std::string& name, PressureMode& mode) {
+  for (const auto& [n, m] : kPressureModes)
+    if (name == n) return mode = m, true;
+  return false;
+}
+
+const char* to_string(PressureMode m) {
+  for (const auto& [n, mode] : kPressureModes)
+    if (mode == m) return n;
+  return "?";
+}
+
+std::string pressure_mode_names() {
+  std::string s;
+  for (std::size_t k = 0; k < std::size(kPressureModes); ++k)
+    s += fmt::format("{}\"{}\"", k == 0 ? "" : k + 1 == std::size(kPressureModes) ? " or " : ", ", kPressureModes[k].first);
+  return s;
 }
 
 double CaseConfig::gnn_start_time() const {

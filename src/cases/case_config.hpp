@@ -21,6 +21,14 @@ const char* to_string(CaseKind k);
 
 enum class ProbeKind { pressure, wave_gauge };
 
+// [solver] pressure: where each step's pressure comes from from gnn_start on (README, ISPH_GNN).
+enum class PressureMode { ppe, gnn, hybrid, gnn_warmstart, ppe_truncated };
+// The mode of a case-file name, or false where the name is not one.
+bool parse_pressure_mode(const std::string& name, PressureMode& mode);
+const char* to_string(PressureMode m);
+// The names, for messages: "ppe", "gnn", ...
+std::string pressure_mode_names();
+
 struct ProbeConfig {
   std::string name;
   ProbeKind kind = ProbeKind::pressure;
@@ -75,11 +83,17 @@ struct CaseConfig {
   // Pressure mode: "ppe" (the Poisson solve every step); "gnn" (the network's prediction from
   // gnn_start on, unchecked); "hybrid" (the prediction, checked by the guard: where its relative
   // PPE residual exceeds guard_residual the step is solved by the PPE from the prediction);
-  // "gnn_warmstart" (the PPE solved to its tolerance from the prediction as initial guess).
-  std::string pressure = "ppe";
+  // "gnn_warmstart" (the PPE solved to its tolerance from the prediction as initial guess);
+  // "ppe_truncated" (no network: correction_iterations of the PPE solver from the previous
+  // pressure, the baseline a corrected prediction has to beat).
+  PressureMode pressure = PressureMode::ppe;
   std::string model;         // the GNN model file (relative paths: to the case file's folder)
   double gnn_start = -1.0;   // s; < 0: the family's default (gnn_start_time())
   double guard_residual = 1.0;
+  // gnn, hybrid: iterations of the PPE solver applied to the prediction before the guard looks
+  // at it (0: the prediction as it is, the paper's method); ppe_truncated: its iterations.
+  // < 0: the mode's default (correction_iterations_used()).
+  int correction_iterations = -1;
   std::string linear_solver = "bicgstab_ilu0";
   double tolerance = 1e-6;
   int max_iterations = 2000;
@@ -94,7 +108,20 @@ struct CaseConfig {
   std::vector<std::string> warnings;
 
   double time_step() const { return dt > 0.0 ? dt : 0.1 * dx; }
-  bool uses_gnn() const { return pressure != "ppe"; }
+  // Whether the mode needs the network (a model file).
+  bool uses_gnn() const {
+    return pressure == PressureMode::gnn || pressure == PressureMode::hybrid ||
+           pressure == PressureMode::gnn_warmstart;
+  }
+  // The correction iterations the mode runs: correction_iterations, or by default
+  // kHybridCorrectionIterations for hybrid and none for the others (gnn is the paper's network).
+  static constexpr int kHybridCorrectionIterations = 8;
+  int correction_iterations_used() const {
+    if (correction_iterations >= 0) return correction_iterations;
+    return pressure == PressureMode::hybrid ? kHybridCorrectionIterations : 0;
+  }
+  // Whether the pressure stops being the full PPE solve at gnn_start (every mode but ppe).
+  bool departs_from_ppe() const { return pressure != PressureMode::ppe; }
   // Simulated time from which the GNN modes use the network: gnn_start, or by default
   // t sqrt(g/L) = 0.8 for a dam break (the paper's section 3.1, L the tank length) and ten steps
   // for the wave cases, which start from rest (the network needs a PPE pressure to start from).

@@ -106,6 +106,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "model", Type::string, kAll, 0},
       {"solver", "gnn_start", Type::number, kAll, 0},
       {"solver", "guard_residual", Type::number, kAll, 0},
+      {"solver", "correction_iterations", Type::integer, kAll, 0},
       {"solver", "linear_solver", Type::string, kAll, 0},
       {"solver", "tolerance", Type::number, kAll, 0},
       {"solver", "max_iterations", Type::integer, kAll, 0},

@@ -65,13 +65,13 @@ double PpeSolver::assemble(const PpeInputs& in) {
   return seconds_since(t0);
 }
 
-PpeSolveReport PpeSolver::solve_assembled(Particles& particles) {
+PpeSolveReport PpeSolver::solve_assembled(Particles& particles, int max_iterations) {
   PpeSolveReport report;
   const auto t0 = std::chrono::steady_clock::now();
   gather(particles);
   preconditioner_->setup(system_.matrix());
   report.stats = krylov_.solve(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(),
-                               params_.tolerance, params_.max_iterations);
+                               params_.tolerance, max_iterations < 0 ? params_.max_iterations : max_iterations);
   if (params_.clamp_negative) clamp_fluid_tension(particles);
   scatter(particles);
   report.unknowns = system_.unknowns();

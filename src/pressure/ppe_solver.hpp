@@ -45,7 +45,7 @@ class PpeSolver {
   // assembles the system at the current positions; its assembly time is returned.
   double assemble(const PpeInputs& in);
   // Solves the assembled system from the pressure now in `particles` as the initial guess.
-  PpeSolveReport solve_assembled(Particles& particles);
+  PpeSolveReport solve_assembled(Particles& particles, int max_iterations = -1);
   // Takes the fluid pressure now in `particles` as the fluid part of the solution: zero where the
   // system prescribes it (free surface, floating groups), tension clamped where configured, and
   // the wall pressure of Eq. (20) from that fluid pressure.

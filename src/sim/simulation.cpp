@@ -53,12 +53,9 @@ Simulation::Simulation(const CaseConfig& config)
       viscosity_(viscosity_parameters(config)),
       ppe_(ppe_parameters(config)),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
-  if (config.uses_gnn()) {
-    mode_ = config.pressure == "gnn" ? PressureMode::gnn
-            : config.pressure == "hybrid" ? PressureMode::hybrid : PressureMode::gnn_warmstart;
-    gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
-    gnn_start_ = config.gnn_start_time();
-  }
+  mode_ = config.pressure;
+  if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
+  if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
@@ -233,7 +230,7 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     report.ppe_residual = solve.stats.relative_residual;
     report.ppe_converged = solve.stats.converged;
   };
-  if (!gnn_ || t_next < gnn_start_ - 0.5 * dt_) {
+  if (mode_ == PressureMode::ppe || t_next < gnn_start_ - 0.5 * dt_) {
     const PpeSolveReport solve = ppe_.solve(in, P);
     timings_.assembly += solve.assembly_seconds;
     take(solve);
@@ -243,12 +240,25 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     // the wall rows of Eq. (20) and the guard's residual.
     timings_.assembly += ppe_.assemble(in);
     p_before_gnn_.assign(P.p.begin(), P.p.end());
-    const auto t0 = clock_type::now();
-    gnn_->predict(P, us_.data(), vs_.data(), ppe_.system().gamma());
-    ppe_.complete_from_fluid(P);
+    auto t0 = clock_type::now();
+    // The previous step's pressure in this step's system: the yardstick of a prediction.
+    report.previous_residual = ppe_.relative_residual(P);
+    if (gnn_) {
+      gnn_->predict(P, us_.data(), vs_.data(), ppe_.system().gamma());
+      ppe_.complete_from_fluid(P);
+    }
+    timings_.gnn += seconds_since(t0);
+    // A few iterations of the PPE solver remove the prediction's particle-scale residual, which
+    // a network of local features cannot predict (README, ISPH_GNN); they are not meant to
+    // converge. ppe_truncated runs them from the previous pressure instead.
+    if (const int k = config_.correction_iterations_used(); k > 0 && mode_ != PressureMode::gnn_warmstart) {
+      take(ppe_.solve_assembled(P, k));
+      report.ppe_converged = true;
+    }
+    t0 = clock_type::now();
     report.gnn_residual = ppe_.relative_residual(P);
     timings_.gnn += seconds_since(t0);
-    report.pressure_source = PressureSource::gnn;
+    report.pressure_source = mode_ == PressureMode::ppe_truncated ? PressureSource::ppe_truncated : PressureSource::gnn;
     // A solve from the prediction that breaks down (BiCGSTAB can, from a poor guess) or stops
     // short is repeated from the previous step's pressure, the PPE's own initial guess.
     const auto solve_from = [&](bool from_prediction) {
@@ -261,6 +271,7 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
         solve.stats.iterations += spent;
         solve.solve_seconds += seconds;
       }
+      solve.stats.iterations += report.ppe_iterations;  // the correction's, if any
       take(solve);
     };
     if (mode_ == PressureMode::gnn_warmstart) {
@@ -271,7 +282,6 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
       // smaller residual: a rejected prediction is often the worse start (README, ISPH_GNN).
       p_predicted_.assign(P.p.begin(), P.p.end());
       std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
-      report.previous_residual = ppe_.relative_residual(P);
       const bool from_prediction = report.gnn_residual < report.previous_residual;
       if (from_prediction) std::copy(p_predicted_.begin(), p_predicted_.end(), P.p.begin());
       solve_from(from_prediction);

@@ -46,6 +46,7 @@ enum class PressureSource {
   gnn,             // the network's prediction
   guard_fallback,  // the network's prediction failed the guard; the PPE solved from it
   gnn_warmstart,   // the PPE solved from the network's prediction (pressure = "gnn_warmstart")
+  ppe_truncated,   // correction_iterations of the PPE solver from the previous pressure
 };
 
 struct StepReport {
@@ -58,8 +59,10 @@ struct StepReport {
   double wall_penetration = 0.0;   // deepest a fluid particle got into a solid before the correction [m]
   std::size_t operator_fallbacks = 0;  // cq scheme: interior fluid particles whose fit was rejected
   PressureSource pressure_source = PressureSource::ppe;
-  double gnn_residual = 0.0;     // relative PPE residual of the network's prediction (0 if none)
-  double previous_residual = 0.0;  // that of the previous step's pressure (guard fallbacks only)
+  // Relative PPE residual of the network's prediction, after its correction iterations if any
+  // (ppe_truncated: of the truncated solve); 0 before gnn_start and in ppe mode.
+  double gnn_residual = 0.0;
+  double previous_residual = 0.0;  // that of the previous step's pressure (0 if no prediction)
   double pressure_seconds = 0.0;  // the pressure stage of this step
 };
 
@@ -139,7 +142,7 @@ class Simulation {
   FreeSurfaceDetector detector_;
   HydrostaticReference hydrostatic_;
   PpeSolver ppe_;
-  enum class PressureMode { ppe, gnn, hybrid, gnn_warmstart } mode_ = PressureMode::ppe;
+  PressureMode mode_ = PressureMode::ppe;
   std::unique_ptr<GnnPressure> gnn_;  // the GNN modes only
   double gnn_start_ = 0.0;
   ParticleShifting shifting_;
