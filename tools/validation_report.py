@@ -4,10 +4,15 @@ a report folder: report.md (every error the paper quotes, ours beside the paper'
 and the runs themselves.
 
 usage: validation_report.py [--out DIR] [--isph build/isph] [--quick] [--only NAME,...] [--threads N]
+                            [--correction-iterations K] [--convergence]
 
 Each case runs at the particle spacing of its family's shipped model (models/*.h5), since a model
-is used at the dx it was trained at; ISPH and ISPH_CQ run at the same dx, so that the three are
-compared like for like. ISPH_GNN is the cq scheme with pressure = "hybrid" (the guard on).
+is used at the dx it was trained at; ISPH and ISPH_CQ run at the same dx, so that the solvers are
+compared like for like. ISPH_GNN is the cq scheme with pressure = "hybrid" (the guard on) and K
+correction iterations of the PPE solver after each prediction (default 8; 0 is the paper's
+uncorrected network). TRUNCATED_PPE is the baseline the network has to beat: the same K
+iterations from the previous step's pressure instead of the prediction (pressure = "ppe_truncated").
+--convergence adds the convergence studies of Figs. 10 and 14 (report_convergence.py).
 --quick runs every case for a fraction of its duration (the CI version): the numbers are then
 not the paper's and the report says so. Runs already complete in DIR are reused (a rerun after an
 interruption goes on where it stopped). Run with Debian's interpreter (/usr/bin/python3).
@@ -27,11 +32,18 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 G = 9.81
 
-SOLVERS = {
-    "ISPH": ["--set", "solver.scheme=conventional", "--set", "solver.pressure=ppe"],
-    "ISPH_CQ": ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe"],
-    "ISPH_GNN": ["--set", "solver.scheme=cq", "--set", "solver.pressure=hybrid"],
-}
+def solvers(k):
+    """Each solver's options, for k correction iterations."""
+    s = {
+        "ISPH": ["--set", "solver.scheme=conventional", "--set", "solver.pressure=ppe"],
+        "ISPH_CQ": ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe"],
+        "ISPH_GNN": ["--set", "solver.scheme=cq", "--set", "solver.pressure=hybrid",
+                     "--set", f"solver.correction_iterations={k}"],
+    }
+    if k > 0:
+        s["TRUNCATED_PPE"] = ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe_truncated",
+                              "--set", f"solver.correction_iterations={k}"]
+    return s
 
 # name, case file, model, end time (s) of the full and the quick run, snapshot time (s).
 CASES = [
@@ -55,17 +67,17 @@ def model_dx(model):
         return float(f["architecture"].attrs["dx"]), path
 
 
-def run_case(isph, out, case, model_path, dx, end, solver, threads):
+def run_case(isph, out, case, model_path, dx, end, solver, options, threads):
     """Runs one case with one solver into out/runs/<case>/<solver>, unless already complete."""
     run_dir = os.path.join(out, "runs", case[0], solver)
     summary = os.path.join(run_dir, "summary.json")
     if os.path.isfile(summary) and json.load(open(summary)).get("status") in ("ok", "diverged") \
             and os.path.isfile(os.path.join(run_dir, ".report_args")) \
-            and open(os.path.join(run_dir, ".report_args")).read() == repr((dx, end)):
+            and open(os.path.join(run_dir, ".report_args")).read() == repr((dx, end, options)):
         return run_dir
     args = [isph, "run", os.path.join(ROOT, "cases", case[1] + ".toml"), "--out", run_dir, "--quiet",
             "--set", f"resolution.dx={dx}", "--set", f"time.end={end}", "--set", f"solver.model={model_path}"]
-    args += SOLVERS[solver]
+    args += options
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     t0 = time.time()
     print(f"  {case[0]} {solver}: dx = {dx} m to t = {end} s ...", flush=True)
@@ -73,7 +85,7 @@ def run_case(isph, out, case, model_path, dx, end, solver, threads):
     if r.returncode not in (0, 3):
         sys.exit(f"error: {' '.join(args)} failed (exit {r.returncode}):\n{r.stderr}")
     with open(os.path.join(run_dir, ".report_args"), "w") as f:
-        f.write(repr((dx, end)))
+        f.write(repr((dx, end, options)))
     print(f"  {case[0]} {solver}: {'ok' if r.returncode == 0 else 'DIVERGED'} in {time.time() - t0:.0f} s", flush=True)
     return run_dir
 
@@ -303,7 +315,15 @@ def main():
     ap.add_argument("--quick", action="store_true", help="a fraction of each case's duration (CI)")
     ap.add_argument("--only", help="comma-separated case names: " + ", ".join(c[0] for c in CASES))
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--correction-iterations", type=int, default=8,
+                    help="PPE-solver iterations after each prediction (0: the paper's uncorrected network)")
+    ap.add_argument("--convergence", action="store_true",
+                    help="also the sloshing and solitary-wave errors against dx (Figs. 10, 14)")
     a = ap.parse_args()
+    if a.correction_iterations < 0:
+        sys.exit("error: --correction-iterations must not be negative")
+    solver_options = solvers(a.correction_iterations)
+    names = list(solver_options)
     if not os.access(a.isph, os.X_OK):
         sys.exit(f"error: {a.isph}: no such program (build first: scripts/build.sh)")
     cases = CASES
@@ -320,7 +340,7 @@ def main():
         dx, model_path = model_dx(case[2])
         end = case[4] if a.quick else case[3]
         print(f"{case[0]} ({case[1]}, model {case[2]}, dx = {dx} m)", flush=True)
-        runs = {s: run_case(a.isph, a.out, case, model_path, dx, end, s, a.threads) for s in SOLVERS}
+        runs = {s: run_case(a.isph, a.out, case, model_path, dx, end, s, o, a.threads) for s, o in solver_options.items()}
         case_dir = os.path.join(a.out, case[0])
         os.makedirs(case_dir, exist_ok=True)
         status = {s: summary(d) for s, d in runs.items()}
@@ -337,31 +357,58 @@ def main():
             table.append((case[0], metric, values, paper or {}, note))
         for s, sm in status.items():
             timing.append((case[0], s, sm["status"], sm["n_fluid"], sm["steps"], sm.get("pressure_seconds_per_step", 0.0),
-                           sm.get("gnn_steps", 0), sm.get("guard_fallbacks", 0), sm["wall_seconds"]))
+                           sm.get("ppe_iterations_mean", 0.0), sm.get("gnn_steps", 0), sm.get("guard_fallbacks", 0), sm["wall_seconds"]))
         figs = sorted(os.path.basename(f) for f in glob.glob(os.path.join(case_dir, "*.png")))
         sections.append((case[0], case[1], case[2], dx, end, diverged, figs))
 
+    convergence_rows = []
+    if a.convergence:
+        import report_convergence
+        helpers = {"summary": summary, "profile": profile, "rms_error": rms_error, "model_dx": model_dx}
+        convergence_rows = report_convergence.convergence(
+            a.out, solver_options,
+            lambda case, model_path, dx, end, s, o: run_case(a.isph, a.out, case, model_path, dx, end, s, o, a.threads),
+            helpers, a.quick)
+
     with open(os.path.join(a.out, "report.md.tmp"), "w") as f:
-        f.write("# Validation report: ISPH, ISPH_CQ and ISPH_GNN against the paper\n\n")
+        f.write(f"# Validation report: {', '.join(names)} against the paper\n\n")
         if a.quick:
             f.write("**Quick version** (`--quick`): every case ran for a fraction of its duration; the errors are "
                     "not comparable with the paper's.\n\n")
         f.write(f"Made by `tools/validation_report.py{' --quick' if a.quick else ''}` in {time.time() - t_start:.0f} s "
                 f"on {a.threads} thread(s). ISPH_GNN: the cq scheme with `pressure = \"hybrid\"` and the shipped model "
-                "of the case's family, at that model's dx.\n\n")
+                f"of the case's family, at that model's dx, with {a.correction_iterations} correction iterations of the "
+                "PPE solver after each prediction (`solver.correction_iterations`)."
+                + (f" TRUNCATED_PPE: the same {a.correction_iterations} iterations from the previous step's pressure, "
+                   "without the network (`pressure = \"ppe_truncated\"`), from the same `gnn_start`."
+                   if a.correction_iterations > 0 else "") + "\n\n")
         f.write("## Errors (ours, and the paper's where it quotes one)\n\n")
-        f.write("| case | metric | ISPH | ISPH_CQ | ISPH_GNN | paper ISPH | paper ISPH_CQ | paper ISPH_GNN | GNN / ISPH | note |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        paper_names = ["ISPH", "ISPH_CQ", "ISPH_GNN"]
+        f.write("| case | metric | " + " | ".join(names) + " | " + " | ".join("paper " + s for s in paper_names)
+                + " | GNN / ISPH | note |\n")
+        f.write("|---|---|" + "---|" * (len(names) + len(paper_names) + 2) + "\n")
         for case, metric, v, p, note in table:
             ratio = v.get("ISPH_GNN", float("nan")) / v["ISPH"] if v.get("ISPH") else float("nan")
-            f.write(f"| {case} | {metric} | {pct(v.get('ISPH'))} | {pct(v.get('ISPH_CQ'))} | {pct(v.get('ISPH_GNN'))} | "
-                    f"{pct(p.get('ISPH'))} | {pct(p.get('ISPH_CQ'))} | {pct(p.get('ISPH_GNN'))} | "
+            f.write(f"| {case} | {metric} | " + " | ".join(pct(v.get(s)) for s in names) + " | "
+                    + " | ".join(pct(p.get(s)) for s in paper_names) + " | "
                     f"{'—' if not np.isfinite(ratio) else f'{ratio:.2f}'} | {note} |\n")
         f.write("\n## Pressure time and the guard\n\n")
-        f.write("| case | solver | status | fluid particles | steps | pressure s/step | GNN steps | guard fallbacks | wall s |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|\n")
-        for c, s, st, n, steps, pps, g, fb, w in timing:
-            f.write(f"| {c} | {s} | {st} | {n} | {steps} | {pps:.2e} | {g} | {fb} | {w:.0f} |\n")
+        f.write("| case | solver | status | fluid particles | steps | pressure s/step | PPE-solver iterations/step "
+                "| GNN steps | guard fallbacks | wall s |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        for c, s, st, n, steps, pps, it, g, fb, w in timing:
+            f.write(f"| {c} | {s} | {st} | {n} | {steps} | {pps:.2e} | {it:.1f} | {g} | {fb} | {w:.0f} |\n")
+        if convergence_rows:
+            f.write("\n## Convergence (cf. Figs. 10 and 14)\n\nOne model per family, trained at the first "
+                    "spacing, runs at every spacing (as in the paper).\n\n")
+            conv = [s for s in names if s in convergence_rows[0][2]]
+            f.write("| study | spacing | " + " | ".join(conv) + " | GNN / ISPH |\n|---|---|" + "---|" * (len(conv) + 1) + "\n")
+            for study, spacing, v in convergence_rows:
+                ratio = v["ISPH_GNN"] / v["ISPH"] if v.get("ISPH") else float("nan")
+                f.write(f"| {study} | {spacing} | " + " | ".join(pct(v.get(s)) for s in conv)
+                        + f" | {'—' if not np.isfinite(ratio) else f'{ratio:.2f}'} |\n")
+            for fig in sorted(glob.glob(os.path.join(a.out, "convergence", "*.png"))):
+                f.write(f"\n![{os.path.basename(fig)}](convergence/{os.path.basename(fig)})\n")
         f.write("\n## Cases\n\n")
         for name, case_file, model, dx, end, diverged, figs in sections:
             f.write(f"### {name}\n\n`cases/{case_file}.toml` at dx = {dx} m to t = {end} s, model `models/{model}.h5`."
