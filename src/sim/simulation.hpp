@@ -62,7 +62,7 @@ struct StepReport {
   // Relative PPE residual of the network's prediction, after its correction iterations if any
   // (ppe_truncated: of the truncated solve); 0 before gnn_start and in ppe mode.
   double gnn_residual = 0.0;
-  double previous_residual = 0.0;  // that of the previous step's pressure (0 if no prediction)
+  double previous_residual = 0.0;  // that of the previous step's pressure in this step's system (likewise)
   double pressure_seconds = 0.0;  // the pressure stage of this step
 };
 
