@@ -2,7 +2,9 @@
 // a zero network with the increment target predicts the previous pressure (persistence), one with
 // the pressure target and zero output predicts p = p_s; both are (near) hydrostatic, so the water
 // must stay at rest with the network in place of the PPE. A network that is off by 10^5 Pa must be
-// caught by the guard on every step, and the PPE it falls back to keeps the water at rest.
+// caught by the guard on every step, and the PPE it falls back to keeps the water at rest; PPE-solver
+// iterations after it (correction_iterations) must lower its residual; and the truncated PPE
+// without a network (ppe_truncated) must keep the water at rest as the full PPE does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,8 +104,8 @@ TEST(PressureModes, TruncatedPpeKeepsStillWaterAtRest) {
 }
 
 TEST(PressureModes, CorrectionIterationsReduceTheWrongNetworksResidual) {
-  // The 1e5 Pa-off network's residual is about 50 times that of p = 0 (the guard rejects it on
-  // every step above); forty PPE-solver iterations from it must bring it below the guard's 1.
+  // The 1e5 Pa-off network's residual is above that of p = 0, 1 (the guard rejects it on every
+  // step above); forty PPE-solver iterations from it must bring it below 1.
   const std::string model = write_model("offset_corrected", false, 1.0e5f);
   const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.01);
   const Outcome corrected = run_still_water(isph::PressureMode::gnn, model, 0.01, 40);

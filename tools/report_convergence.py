@@ -48,7 +48,7 @@ def convergence(out, solver_options, run, helpers, quick):
             dx = round(scale / r, 6)
             print(f"convergence {name}: {label}/dx = {r} (dx = {dx} m; model trained at {model_dx} m)", flush=True)
             for s in SOLVERS:
-                    # At the model's own dx the report's runs of the case are the same runs: reused.
+                # At the model's own dx the report's runs of the case are the same runs: reused.
                 d = run((name if dx == model_dx else f"{name}_{label}dx{r}", case_file), model_path, dx, end, s,
                         solver_options[s])
                 errors[s].append(error_of(study, d, helpers))
