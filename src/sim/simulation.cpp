@@ -53,7 +53,6 @@ Simulation::Simulation(const CaseConfig& config)
       viscosity_(viscosity_parameters(config)),
       ppe_(ppe_parameters(config)),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
-  mode_ = config.pressure;
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
   place_walls(0.0);
@@ -230,7 +229,7 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     report.ppe_residual = solve.stats.relative_residual;
     report.ppe_converged = solve.stats.converged;
   };
-  if (mode_ == PressureMode::ppe || t_next < gnn_start_ - 0.5 * dt_) {
+  if (config_.pressure == PressureMode::ppe || t_next < gnn_start_ - 0.5 * dt_) {
     const PpeSolveReport solve = ppe_.solve(in, P);
     timings_.assembly += solve.assembly_seconds;
     take(solve);
@@ -251,14 +250,14 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     // A few iterations of the PPE solver remove the prediction's particle-scale residual, which
     // a network of local features cannot predict (README, ISPH_GNN); they are not meant to
     // converge. ppe_truncated runs them from the previous pressure instead.
-    if (const int k = config_.correction_iterations_used(); k > 0 && mode_ != PressureMode::gnn_warmstart) {
+    if (const int k = config_.correction_iterations_used(); k > 0 && config_.pressure != PressureMode::gnn_warmstart) {
       take(ppe_.solve_assembled(P, k));
       report.ppe_converged = true;
     }
     t0 = clock_type::now();
     report.gnn_residual = ppe_.relative_residual(P);
     timings_.gnn += seconds_since(t0);
-    report.pressure_source = mode_ == PressureMode::ppe_truncated ? PressureSource::ppe_truncated : PressureSource::gnn;
+    report.pressure_source = config_.pressure == PressureMode::ppe_truncated ? PressureSource::ppe_truncated : PressureSource::gnn;
     // A solve from the prediction that breaks down (BiCGSTAB can, from a poor guess) or stops
     // short is repeated from the previous step's pressure, the PPE's own initial guess.
     const auto solve_from = [&](bool from_prediction) {
@@ -274,16 +273,14 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
       solve.stats.iterations += report.ppe_iterations;  // the correction's, if any
       take(solve);
     };
-    if (mode_ == PressureMode::gnn_warmstart) {
+    if (config_.pressure == PressureMode::gnn_warmstart) {
       solve_from(true);
       report.pressure_source = PressureSource::gnn_warmstart;
-    } else if (mode_ == PressureMode::hybrid && !(report.gnn_residual <= config_.guard_residual)) {
+    } else if (config_.pressure == PressureMode::hybrid && !(report.gnn_residual <= config_.guard_residual)) {
       // The fallback starts from whichever of the prediction and the previous pressure has the
       // smaller residual: a rejected prediction is often the worse start (README, ISPH_GNN).
-      p_predicted_.assign(P.p.begin(), P.p.end());
-      std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
       const bool from_prediction = report.gnn_residual < report.previous_residual;
-      if (from_prediction) std::copy(p_predicted_.begin(), p_predicted_.end(), P.p.begin());
+      if (!from_prediction) std::copy(p_before_gnn_.begin(), p_before_gnn_.end(), P.p.begin());
       solve_from(from_prediction);
       report.pressure_source = PressureSource::guard_fallback;
     }
