@@ -21,6 +21,8 @@ base=(run "$cases/dam_break_zhang_s31.toml" --set resolution.dx=0.04 --set geome
       --set geometry.column_width=0.5 --set geometry.column_height=0.6 --set solver.scheme=cq
       --set time.end=0.6 --set solver.model="$model" --set solver.gnn_start=0.2 --quiet)
 summary() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(' '.join(str(j[k]) for k in sys.argv[2:]))" "$@"; }
+# The largest total energy of a run over its initial one (diagnostics.csv).
+growth() { /usr/bin/python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); print(max(float(x[\"total_energy\"]) for x in r) / float(r[0][\"total_energy\"]))" "$1"; }
 
 "$isph" "${base[@]}" --set solver.pressure=ppe --out "$work/ppe"
 "$isph" "${base[@]}" --set solver.pressure=gnn --out "$work/gnn"
@@ -57,17 +59,10 @@ PY
 # about 1.6 % before the impact; the guarded hybrid may exceed the PPE run's largest total energy
 # by at most 1 % of the initial (the unguarded network adds about 15 % after the impact).
 read -r gnn fallbacks <<< "$(summary "$work/guarded/summary.json" gnn_steps guard_fallbacks)"
-/usr/bin/python3 - "$work/guarded/diagnostics.csv" "$work/gnn/diagnostics.csv" "$work/ppe/diagnostics.csv" "$gnn" "$fallbacks" <<'PY'
-import csv, sys
-def growth(path):
-    rows = list(csv.DictReader(open(path)))
-    e0 = float(rows[0]["total_energy"])
-    return max(float(r["total_energy"]) for r in rows) / e0
-g, u, p = growth(sys.argv[1]), growth(sys.argv[2]), growth(sys.argv[3])
-print(f"largest total energy over the initial: PPE {p:.3f}, hybrid (default guard: {sys.argv[4]} network "
-      f"steps, {sys.argv[5]} fallbacks) {g:.3f}, unguarded gnn {u:.3f}")
-sys.exit(0 if g < p + 0.01 and int(sys.argv[4]) > 0 else 1)
-PY
+e_ppe=$(growth "$work/ppe/diagnostics.csv"); e_gnn=$(growth "$work/gnn/diagnostics.csv")
+e_guarded=$(growth "$work/guarded/diagnostics.csv")
+echo "largest total energy over the initial: PPE $e_ppe, hybrid (default guard: $gnn network steps, $fallbacks fallbacks) $e_guarded, unguarded gnn $e_gnn"
+awk -v g="$e_guarded" -v p="$e_ppe" -v n="$gnn" 'BEGIN { exit !(g < p + 0.01 && n > 0) }' || { echo "the guarded hybrid gains energy"; exit 1; }
 
 read -r gnn ppe fallbacks <<< "$(summary "$work/hybrid/summary.json" gnn_steps ppe_steps guard_fallbacks)"
 echo "hybrid with an unreachable guard: $gnn network steps, $ppe PPE steps, $fallbacks fallbacks"
@@ -93,16 +88,9 @@ echo "gnn_warmstart: the PPE converged every step"
 # network leaves: the unguarded, corrected network may then exceed the PPE run's largest total
 # energy by at most 1 % of the initial, the bound the guard meets above.
 read -r gnn iterations <<< "$(summary "$work/corrected/summary.json" gnn_steps ppe_iterations_mean)"
-/usr/bin/python3 - "$work/corrected/diagnostics.csv" "$work/gnn/diagnostics.csv" "$work/ppe/diagnostics.csv" "$gnn" "$iterations" <<'PY'
-import csv, sys
-def growth(path):
-    rows = list(csv.DictReader(open(path)))
-    return max(float(r["total_energy"]) for r in rows) / float(rows[0]["total_energy"])
-c, u, p = growth(sys.argv[1]), growth(sys.argv[2]), growth(sys.argv[3])
-print(f"largest total energy over the initial: PPE {p:.3f}, gnn with 8 correction iterations {c:.3f} "
-      f"({sys.argv[4]} network steps, {float(sys.argv[5]):.1f} iterations a step), uncorrected gnn {u:.3f}")
-sys.exit(0 if c < p + 0.01 and int(sys.argv[4]) > 0 else 1)
-PY
+e_corrected=$(growth "$work/corrected/diagnostics.csv")
+echo "largest total energy over the initial: PPE $e_ppe, gnn with 8 correction iterations $e_corrected ($gnn network steps, $iterations iterations a step), uncorrected gnn $e_gnn"
+awk -v c="$e_corrected" -v p="$e_ppe" -v n="$gnn" 'BEGIN { exit !(c < p + 0.01 && n > 0) }' || { echo "the corrected gnn gains energy"; exit 1; }
 # ppe_truncated takes over at gnn_start from the previous pressure, as the PPE does; allowed the
 # PPE's max_iterations it stops at the PPE's tolerance, so the runs must agree bit for bit.
 read -r mode ppe <<< "$(summary "$work/truncated/summary.json" pressure_mode ppe_steps)"
