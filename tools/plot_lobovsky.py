@@ -25,6 +25,14 @@ def sensor1(run):
     return probes["time"] * np.sqrt(G / H), probes["sensor1"] / (RHO * G * H)
 
 
+def impact_and_mean(t, p):
+    """The impact time (first p > 0.2 rho g H) and the mean p/(rho g H) over t sqrt(g/H) in [3, 5]."""
+    window = (t >= 3) & (t <= 5)
+    impact = t[np.argmax(p > 0.2)] if np.any(p > 0.2) else float("nan")
+    mean = p[window].mean() if window.any() else float("nan")
+    return impact, mean
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -41,9 +49,7 @@ def main():
     for k, (run, label) in enumerate(runs):
         t, p = sensor1(run)
         ax.plot(t, p, color=f"C{k}", lw=1.0, label=label)
-        window = (t >= 3) & (t <= 5)
-        impact = t[np.argmax(p > 0.2)] if np.any(p > 0.2) else float("nan")
-        mean = p[window].mean() if window.any() else float("nan")
+        impact, mean = impact_and_mean(t, p)
         lines.append(f"{label}: sensor 1 impact at t sqrt(g/H) = {impact:.3f} (experiment 2.43-2.46); "
                      f"mean p/(rho g H) over [3, 5] = {mean:.3f} (experiment 0.724)")
     ax.set_xlim(0, 8)

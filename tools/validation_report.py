@@ -25,6 +25,7 @@ import subprocess
 import sys
 import time
 
+from plot_lobovsky import impact_and_mean, sensor1
 from plotting import np, plt
 from vtu import read_vtu
 
@@ -122,17 +123,13 @@ def pct(v):
 def lobovsky_metrics(runs, case_dir, cfg):
     exp = np.genfromtxt(os.path.join(ROOT, "..", "shared", "reference", "lobovsky2014_h300", "sensor1_y003mm.csv"),
                         delimiter=",", skip_header=1)
-    rho, H = 997.0, 0.3
     peak_exp = exp[:, 1].max()
-    peak, mean, impact = {}, {}, {}
+    peak, mean, impact, series = {}, {}, {}, {}
     for s, d in runs.items():
-        p = csv(os.path.join(d, "probes.csv"))
-        t = p["time"] * np.sqrt(G / H)
-        v = p["sensor1"] / (rho * G * H)
+        t, v = series[s] = sensor1(d)
         peak[s] = abs(v.max() - peak_exp) / peak_exp
-        w = (t >= 3) & (t <= 5)
-        mean[s] = abs(v[w].mean() - 0.724) / 0.724 if w.any() else float("nan")
-        impact[s] = t[np.argmax(v > 0.2)] if np.any(v > 0.2) else float("nan")
+        impact[s], m = impact_and_mean(t, v)
+        mean[s] = abs(m - 0.724) / 0.724
     paper = {"ISPH": 0.047, "ISPH_CQ": 0.041, "ISPH_GNN": 0.049}
     rows = [("sensor-1 peak pressure error against the experiment's peak", peak, paper,
              "paper: its §3.1 case (h = 0.37 L, Lobovsky's H = 600 mm data), h/dx = 60"),
@@ -140,10 +137,8 @@ def lobovsky_metrics(runs, case_dir, cfg):
              "the robust quantity (the first peak scatters by tens of per cent over repeats)")]
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.plot(exp[:, 0], exp[:, 1], color="0.6", lw=0.8, label="experiment (Lobovsky et al. 2014)")
-    for k, (s, d) in enumerate(runs.items()):
-        p = csv(os.path.join(d, "probes.csv"))
-        ax.plot(p["time"] * np.sqrt(G / H), p["sensor1"] / (rho * G * H), color=f"C{k}", lw=1.0,
-                label=f"{s} (impact at {impact[s]:.2f})")
+    for k, s in enumerate(runs):
+        ax.plot(*series[s], color=f"C{k}", lw=1.0, label=f"{s} (impact at {impact[s]:.2f})")
     ax.set(xlim=(0, 8), ylim=(-0.2, 3.0), xlabel=r"$t\sqrt{g/H}$", ylabel=r"$p/(\rho g H)$",
            title="Dam break H = 300 mm, sensor 1 (cf. the paper's Fig. 5)")
     ax.legend(loc="upper right"); ax.grid(alpha=0.3); fig.tight_layout()
