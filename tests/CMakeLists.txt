@@ -19,6 +19,7 @@ add_executable(isph_physics_tests
   test_wave_cases.cpp
   test_dataset.cpp
   test_pressure_modes.cpp
+  test_pressure_noise.cpp
 )
 target_link_libraries(isph_physics_tests PRIVATE isph_core GTest::gtest_main)
 target_compile_definitions(isph_physics_tests PRIVATE

@@ -96,6 +96,8 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "resolution.dx", c.dx);
   get(r, root, "resolution.h_over_dx", c.h_over_dx);
   get(r, root, "resolution.max_particles", c.max_particles);
+  get(r, root, "resolution.jitter", c.jitter);
+  get(r, root, "resolution.jitter_seed", c.jitter_seed);
   get(r, root, "time.end", c.end);
   get(r, root, "time.dt", c.dt);
   get(r, root, "time.output_interval", c.output_interval);
@@ -121,6 +123,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);
   get(r, root, "solver.shifting", c.shifting);
   get(r, root, "solver.shifting_coefficient", c.shifting_coefficient);
+  get(r, root, "solver.free_surface_shifting", c.free_surface_shifting);
 }
 
 void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
@@ -131,6 +134,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (c.viscosity < 0.0) r.fail("fluid.viscosity", r.where(root, "fluid.viscosity"), "must not be negative");
   if (c.gravity < 0.0) r.fail("fluid.gravity", r.where(root, "fluid.gravity"), "must not be negative (it points down)");
   require_positive(r, root, "resolution.dx", c.dx);
+  if (c.jitter_seed < 0) r.fail("resolution.jitter_seed", r.where(root, "resolution.jitter_seed"), "must not be negative");
+  if (!(c.jitter >= 0.0 && c.jitter <= 0.25))
+    r.fail("resolution.jitter", r.where(root, "resolution.jitter"), fmt::format("must lie in [0, 0.25] (got {})", c.jitter));
   if (!(c.h_over_dx >= 1.0 && c.h_over_dx <= 2.0))
     r.fail("resolution.h_over_dx", r.where(root, "resolution.h_over_dx"), fmt::format("must lie in [1, 2] (got {})", c.h_over_dx));
   require_positive(r, root, "time.end", c.end);

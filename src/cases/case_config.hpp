@@ -69,6 +69,11 @@ struct CaseConfig {
   double dx = 0.0;
   double h_over_dx = 1.3;
   std::size_t max_particles = 2'000'000;
+  // Initial fluid positions perturbed by a uniform random offset of up to jitter * dx in x and y
+  // (0: the lattice), drawn from a generator seeded with jitter_seed: a robustness check, since a
+  // run that a 1e-9 dx perturbation changes beyond its tolerance is chaotic there.
+  double jitter = 0.0;
+  int jitter_seed = 0;
   // [time]
   double end = 0.0;
   double dt = 0.0;  // 0: 0.1 * dx (s, dx in m)
@@ -101,6 +106,7 @@ struct CaseConfig {
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;
+  bool free_surface_shifting = true;
   // [[probes]], [[obstacles]]
   std::vector<ProbeConfig> probes;
   std::vector<ObstacleConfig> obstacles;

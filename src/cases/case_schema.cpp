@@ -93,6 +93,8 @@ const std::vector<KeySpec>& case_keys() {
       {"resolution", "dx", Type::number, kAll, kAll},
       {"resolution", "h_over_dx", Type::number, kAll, 0},
       {"resolution", "max_particles", Type::integer, kAll, 0},
+      {"resolution", "jitter", Type::number, kAll, 0},
+      {"resolution", "jitter_seed", Type::integer, kAll, 0},
       {"time", "end", Type::number, kAll, kAll},
       {"time", "dt", Type::number, kAll, 0},
       {"time", "output_interval", Type::number, kAll, 0},
@@ -114,6 +116,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "clamp_negative_pressure", Type::boolean, kAll, 0},
       {"solver", "shifting", Type::boolean, kAll, 0},
       {"solver", "shifting_coefficient", Type::number, kAll, 0},
+      {"solver", "free_surface_shifting", Type::boolean, kAll, 0},
   };
   return keys;
 }

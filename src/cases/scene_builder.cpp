@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <numbers>
 #include <unordered_map>
 
@@ -140,12 +141,20 @@ Scene build_scene(const CaseConfig& c, double excursion, Particles& P) {
   const double width = c.kind == CaseKind::dam_break ? c.column_width : L;
   const double depth = c.kind == CaseKind::dam_break ? c.column_height : c.water_depth;
   const long nw = std::lround(width / dx), nh = std::lround(depth / dx);
+  std::mt19937_64 jitter_rng(static_cast<std::uint64_t>(c.jitter_seed));
+  std::uniform_real_distribution<double> jitter(-c.jitter * dx, c.jitter * dx);
   for (long j = 0; j < nh; ++j)
     for (long i = 0; i < nw; ++i) {
       const double x = (i + 0.5) * dx, y = (j + 0.5) * dx;
       bool clear = true;
       for (const Solid& s : obstacles) clear = clear && signed_distance(s, x, y).d >= 0.5 * dx * (1.0 - 1e-9);
-      if (clear) P.add(x, y, ParticleKind::fluid);
+      if (!clear) continue;
+      if (c.jitter > 0.0) {
+        const double ox = jitter(jitter_rng);
+        P.add(x + ox, y + jitter(jitter_rng), ParticleKind::fluid);
+      } else {
+        P.add(x, y, ParticleKind::fluid);
+      }
     }
 
   // Tank walls: bottom (corners included), right wall, and the left wall or the piston.

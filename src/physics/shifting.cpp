@@ -14,12 +14,13 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
   sx_.resize(nf); sy_.resize(nf);
   const double vol = P.volume();
   const double R = params_.tensile, inv_wdx = 1.0 / w_dx_;
-  const double cap = params_.max_shift * P.dx;
+  const double cap = params_.max_shift * P.dx, surface_cap = params_.max_surface_shift * P.dx;
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     sx_[i] = sy_[i] = 0.0;
-    if (P.free_surface[i]) continue;
+    if (P.free_surface[i] && !params_.free_surface) continue;
+
     double cx = 0.0, cy = 0.0, nx = 0.0, ny = 0.0;
     bool near = false;
     for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
@@ -35,7 +36,7 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
     const double speed = std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]);
     const double D = params_.coefficient * h_ * speed * dt;
     double dx = -D * vol * cx, dy = -D * vol * cy;
-    if (near) {
+    if (near || P.free_surface[i]) {
       const double nn = std::sqrt(nx * nx + ny * ny);
       if (nn > 0.0) {
         nx /= nn; ny /= nn;
@@ -44,7 +45,8 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
       }
     }
     const double len = std::sqrt(dx * dx + dy * dy);
-    if (len > cap) { dx *= cap / len; dy *= cap / len; }
+    const double cap_i = P.free_surface[i] ? surface_cap : cap;
+    if (len > cap_i) { dx *= cap_i / len; dy *= cap_i / len; }
     sx_[i] = dx; sy_[i] = dy;
   }
 

@@ -1,11 +1,12 @@
 #pragma once
 // Particle shifting of the Fickian type (Lind et al. 2012, with the diffusion coefficient of
 // Skillen et al. 2013): delta r_i = -D_i grad C_i, D_i = A h |u_i| dt, with the anti-clustering
-// term grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^4) grad_i W_ij, R = 0.2. Free-surface
-// particles are not shifted (their kernel support is truncated, so grad C is dominated by the
-// missing neighbours; shifting them along the surface with a noisy velocity gradient injected
-// energy in thin dam-break fronts); on their neighbours the component normal to the surface is
-// removed (the normal is the direction of -sum_j V_j grad_i W_ij). The shift is capped at
+// term grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^4) grad_i W_ij, R = 0.2. On free-surface
+// particles and their neighbours only the component tangential to the surface is kept (Lind et
+// al. 2012; the normal is the direction of sum_j V_j grad_i W_ij, which the truncated support
+// dominates). Shifting the surface particles is what keeps the surface ordered: without it the
+// surface row of a swaying tank scattered into a band several dx thick within a few periods and
+// the wall pressure grew spikes (README, "Clean pressure"). The shift is capped at
 // max_shift * dx. Velocities are not re-interpolated to the shifted positions: the first-order
 // Taylor correction of Lind et al. was tried and injected energy at dam-break impacts (the
 // Lobovsky run at H/dx = 30 blew up with it and completes without it).
@@ -21,8 +22,15 @@ namespace isph {
 struct ShiftingParameters {
   bool enabled = true;
   double coefficient = 2.0;  // A
+  bool free_surface = true;  // shift free-surface particles along the surface
   double tensile = 0.2;      // R
   double max_shift = 0.2;    // in units of dx
+  // The cap on a free-surface particle's shift, in units of dx: a limiter, named as such in the
+  // README. At a dam-break front tip the tangential shift reaches the 0.2 dx cap every step and
+  // carried the tip forward (the Martin-Moyce front led the experiment by 20 % instead of 9-19 %);
+  // 0.02 dx keeps the surface of the swaying tank ordered (its shifts are smaller) and the front
+  // where it was.
+  double max_surface_shift = 0.02;
 };
 
 class ParticleShifting {

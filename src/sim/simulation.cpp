@@ -32,6 +32,7 @@ ShiftingParameters shifting_parameters(const CaseConfig& c) {
   ShiftingParameters s;
   s.enabled = c.shifting;
   s.coefficient = c.shifting_coefficient;
+  s.free_surface = c.free_surface_shifting;
   return s;
 }
 
