@@ -1,0 +1,184 @@
+#!/usr/bin/python3
+"""Measures the particle-scale noise of the pressure and the free surface, before and after the
+clean-pressure changes, side by side, and writes report.md.
+
+usage: noise_report.py [--out out/noise_report] [--isph build/isph] [--quick] [--seeds N]
+                       [--jobs J] [--fine]
+
+"before" is the solver with the shifting of the previous version (free-surface particles not
+shifted, A = 2); "after" is the solver's defaults. Cases:
+- sloshing Sec. 3.2 at L/dx = 50 to t = 12.516 s (t sqrt(g/L) = 39.2), probes every step, both
+  schemes, with the shipped case's settings (alpha = 0.1, SPS) and with the paper's (alpha = 0.01,
+  laminar): noise index of the left-wall pressure at y = d/2 over t in [1, 12.5] s, the hf rms of
+  the left-wall gauge, the Eq. (23) left-wall error, and whether the run finished;
+- Lobovsky H = 300 mm at H/dx = 30, both schemes, N seeds of a 1e-9 dx perturbation of the initial
+  positions (resolution.jitter): sensor 1 and sensor 4 hf rms over t sqrt(g/H) in [3, 5], the
+  sensor-1 window mean and impact time; --fine adds H/dx = 60 with one seed.
+Definitions (the clean-pressure issue's): the noise index is rms(p - p_bar) / std(p_bar), p_bar the
+centred moving average over 0.05 s (sloshing) or 0.1 in t sqrt(g/H) (dam break), counting the
+samples whose window lies inside the window; the hf rms is rms(p - p_bar). --quick (CI) runs the
+sloshing to 5 s and two seeds. Complete runs in DIR are reused. Run with /usr/bin/python3.
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+
+from noise_metrics import hf_rms, noise_index, window_mean
+from plotting import np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+G, H_LOB, RHO_LOB = 9.81, 0.3, 997.0
+
+CONFIGS = {
+    "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2"],
+    "after": [],
+}
+SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}
+SLOSHING_SETTINGS = {
+    "shipped (alpha 0.1, SPS)": [],
+    "paper (alpha 0.01, laminar)": ["--set", "solver.alpha=0.01", "--set", 'fluid.turbulence="none"'],
+}
+
+
+def run(isph, out, name, case, options):
+    """One run into out/runs/name, unless it is already complete with the same options."""
+    run_dir = os.path.join(out, "runs", name)
+    args_file = os.path.join(run_dir, ".noise_args")
+    summary = os.path.join(run_dir, "summary.json")
+    if os.path.isfile(summary) and os.path.isfile(args_file) and open(args_file).read() == repr(options):
+        return run_dir
+    args = [isph, "run", os.path.join(ROOT, "cases", case + ".toml"), "--out", run_dir, "--quiet"] + options
+    r = subprocess.run(args, env=dict(os.environ, OMP_NUM_THREADS="1"), stderr=subprocess.PIPE, text=True)
+    if r.returncode not in (0, 3):
+        sys.exit(f"error: {' '.join(args)} failed (exit {r.returncode}):\n{r.stderr}")
+    with open(args_file, "w") as f:
+        f.write(repr(options))
+    print(f"  {name}: {'ok' if r.returncode == 0 else 'DIVERGED'}", flush=True)
+    return run_dir
+
+
+def probes(run_dir):
+    return np.genfromtxt(os.path.join(run_dir, "probes.csv"), delimiter=",", names=True)
+
+
+def status(run_dir):
+    s = json.load(open(os.path.join(run_dir, "summary.json")))
+    return s, s["status"] == "ok"
+
+
+def sloshing_metrics(run_dir, end):
+    s, ok = status(run_dir)
+    p = probes(run_dir)
+    t = p["time"]
+    t1 = min(end, t[-1])
+    m = {"finished": "yes" if ok else f"diverged at {s['sim_time']:.1f} s"}
+    m["noise index"] = noise_index(t, p["left_wall_pressure"], 0.05, 1.0, t1) if t1 > 1.5 else float("nan")
+    m["gauge hf rms [mm]"] = 1e3 * hf_rms(t, p["left_wall"], 0.05, 1.0, t1) if t1 > 1.5 else float("nan")
+    err = s.get("elevation_errors", {}).get("left_wall", {}).get("error")
+    m["Eq. (23) left wall"] = 100.0 * err if (ok and err is not None) else float("nan")
+    return m
+
+
+def lobovsky_metrics(run_dir):
+    _, ok = status(run_dir)
+    p = probes(run_dir)
+    t = p["time"] * np.sqrt(G / H_LOB)
+    s1 = p["sensor1"] / (RHO_LOB * G * H_LOB)
+    s4 = p["sensor4"] / (RHO_LOB * G * H_LOB)
+    if not ok or t[-1] < 5.05:
+        return None
+    return {"s1 hf": hf_rms(t, s1, 0.1, 3, 5), "s1 mean": window_mean(t, s1, 3, 5),
+            "impact": float(t[np.argmax(s1 > 0.2)]), "s4 hf": hf_rms(t, s4, 0.1, 3, 5),
+            "s4 mean": window_mean(t, s4, 3, 5)}
+
+
+def fmt(v, digits=3):
+    return "—" if v is None or (isinstance(v, float) and not np.isfinite(v)) else (v if isinstance(v, str) else f"{v:.{digits}g}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=os.path.join(ROOT, "out", "noise_report"))
+    ap.add_argument("--isph", default=os.path.join(ROOT, "build", "isph"))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--seeds", type=int, default=None)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--fine", action="store_true")
+    a = ap.parse_args()
+    if not os.path.isfile(a.isph):
+        sys.exit(f"error: {a.isph}: no such program (scripts/build.sh builds it)")
+    seeds = a.seeds if a.seeds is not None else (2 if a.quick else 5)
+    if seeds < 1:
+        sys.exit("error: --seeds must be at least 1")
+    end = 5.0 if a.quick else 12.516
+    os.makedirs(a.out, exist_ok=True)
+
+    jobs = []  # (key, case, options)
+    for cfg, cfg_opts in CONFIGS.items():
+        for sname, scheme in SCHEMES.items():
+            for k, (setting, set_opts) in enumerate(SLOSHING_SETTINGS.items()):
+                opts = ["--set", "resolution.dx=0.02", "--set", f"time.end={end}", "--set", "time.sample_interval=0",
+                        "--set", "time.output_interval=0", "--set", f"solver.scheme={scheme}"] + set_opts + cfg_opts
+                jobs.append((("slosh", cfg, sname, setting), "sloshing_zhang_s32", opts, f"slosh_{k}_{scheme}_{cfg}"))
+            lob_runs = [("0.01", s) for s in range(1, seeds + 1)] + ([("0.005", 1)] if a.fine else [])
+            for dx, seed in lob_runs:
+                opts = ["--set", f"resolution.dx={dx}", "--set", "resolution.jitter=1e-9", "--set", f"resolution.jitter_seed={seed}",
+                        "--set", "time.output_interval=0", "--set", f"solver.scheme={scheme}"] + cfg_opts
+                jobs.append((("lob", cfg, sname, dx, seed), "dam_break_lobovsky_h300", opts, f"lob_{dx}_{scheme}_{cfg}_s{seed}"))
+    print(f"noise report: {len(jobs)} runs into {a.out} ({a.jobs} at a time)", flush=True)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        dirs = dict(zip([j[0] for j in jobs], ex.map(lambda j: run(a.isph, a.out, j[3], j[1], j[2]), jobs)))
+
+    lines = ["# Noise report", "",
+             f"`tools/noise_report.py{' --quick' if a.quick else ''}`; sloshing to t = {end} s; "
+             f"{seeds} seed(s) of a 1e-9 dx perturbation for the dam break. before: free-surface particles "
+             "not shifted, A = 2 (the previous defaults); after: the defaults.", ""]
+    lines += ["## Sloshing Sec. 3.2, L/dx = 50, left wall", "",
+              "| settings | solver | metric | before | after |", "|---|---|---|---|---|"]
+    for setting in SLOSHING_SETTINGS:
+        for sname in SCHEMES:
+            before = sloshing_metrics(dirs[("slosh", "before", sname, setting)], end)
+            after = sloshing_metrics(dirs[("slosh", "after", sname, setting)], end)
+            for metric in before:
+                lines.append(f"| {setting} | {sname} | {metric} | {fmt(before[metric])} | {fmt(after[metric])} |")
+    lines += ["", "## Lobovsky H = 300 mm, sensors 1 and 4 over t sqrt(g/H) in [3, 5] (units of rho g H)", "",
+              "Each cell: the median over the seeds, with the range in brackets. Experiment: sensor-1 mean 0.724, "
+              "impact 2.44, hf rms 0.005; sensor-4 level 0.53.", "",
+              "| H/dx | solver | metric | before | after |", "|---|---|---|---|---|"]
+    for dx, hdx in (("0.01", 30), ("0.005", 60)):
+        for sname in SCHEMES:
+            cells = {}
+            for cfg in CONFIGS:
+                ms = [lobovsky_metrics(d) for k, d in dirs.items() if k[0] == "lob" and k[1] == cfg and k[2] == sname and k[3] == dx]
+                if not ms:
+                    continue
+                done = [m for m in ms if m is not None]
+                cells[cfg] = (done, len(ms) - len(done))
+            if not cells:
+                continue
+            for metric in ("s1 hf", "s1 mean", "impact", "s4 hf", "s4 mean"):
+                row = []
+                for cfg in CONFIGS:
+                    done, failed = cells[cfg]
+                    v = [m[metric] for m in done]
+                    txt = f"{np.median(v):.3f} [{min(v):.3f}, {max(v):.3f}]" if v else "—"
+                    row.append(txt + (f", {failed} diverged" if failed else ""))
+                lines.append(f"| {hdx} | {sname} | {metric} | {row[0]} | {row[1]} |")
+            for cfg in CONFIGS:
+                v = [m["s1 mean"] for m in cells[cfg][0]]
+                if len(v) > 1:
+                    lines.append(f"| {hdx} | {sname} | s1 mean spread (max/min - 1), {cfg} | | {100 * (max(v) / min(v) - 1):.1f} % |")
+    report = os.path.join(a.out, "report.md")
+    with open(report + ".tmp", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(report + ".tmp", report)
+    print("\n".join(lines))
+    print(f"\nwrote {report}")
+
+
+if __name__ == "__main__":
+    main()
