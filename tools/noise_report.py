@@ -14,6 +14,9 @@ shifted, A = 2); "after" is the solver's defaults. Cases:
 - Lobovsky H = 300 mm at H/dx = 30, both schemes, N seeds of a 1e-9 dx perturbation of the initial
   positions (resolution.jitter): sensor 1 and sensor 4 hf rms over t sqrt(g/H) in [3, 5], the
   sensor-1 window mean and impact time; --fine adds H/dx = 60 with one seed.
+Both: persistence (diagnostics.csv: ||p^{n+1} - p^n|| / ||p^{n+1} - p_s^{n+1}|| off the free
+surface) averaged over the steps of the same windows, and the shares of the change carried by
+particles next to the free surface and next to walls.
 Definitions (the clean-pressure issue's): the noise index is rms(p - p_bar) / std(p_bar), p_bar the
 centred moving average over 0.05 s (sloshing) or 0.1 in t sqrt(g/H) (dam break), counting the
 samples whose window lies inside the window; the hf rms is rms(p - p_bar). --quick (CI) runs the
@@ -65,6 +68,18 @@ def probes(run_dir):
     return np.genfromtxt(os.path.join(run_dir, "probes.csv"), delimiter=",", names=True)
 
 
+def persistence(run_dir, t0, t1, time_scale=1.0):
+    """Mean persistence over the steps in [t0, t1] (diagnostics.csv), and the mean shares of the
+    step's change near the free surface and near walls."""
+    d = np.genfromtxt(os.path.join(run_dir, "diagnostics.csv"), delimiter=",", names=True)
+    t = d["time"] * time_scale
+    sel = (t >= t0) & (t <= t1)
+    if not sel.any():
+        return float("nan"), float("nan"), float("nan")
+    return (float(np.mean(d["persistence"][sel])), float(np.mean(d["change_near_surface"][sel])),
+            float(np.mean(d["change_near_wall"][sel])))
+
+
 def status(run_dir):
     s = json.load(open(os.path.join(run_dir, "summary.json")))
     return s, s["status"] == "ok"
@@ -80,6 +95,9 @@ def sloshing_metrics(run_dir, end):
     m["gauge hf rms [mm]"] = 1e3 * hf_rms(t, p["left_wall"], 0.05, 1.0, t1) if t1 > 1.5 else float("nan")
     err = s.get("elevation_errors", {}).get("left_wall", {}).get("error")
     m["Eq. (23) left wall"] = 100.0 * err if (ok and err is not None) else float("nan")
+    pers, surf, wall = persistence(run_dir, 1.0, t1)
+    m["persistence"] = pers
+    m["change near surface / near walls"] = f"{100 * surf:.0f} % / {100 * wall:.0f} %" if np.isfinite(surf) else "—"
     return m
 
 
@@ -91,9 +109,11 @@ def lobovsky_metrics(run_dir):
     s4 = p["sensor4"] / (RHO_LOB * G * H_LOB)
     if not ok or t[-1] < 5.05:
         return None
+    pers, surf, wall = persistence(run_dir, 3.0, 5.0, np.sqrt(G / H_LOB))
     return {"s1 hf": hf_rms(t, s1, 0.1, 3, 5), "s1 mean": window_mean(t, s1, 3, 5),
             "impact": float(t[np.argmax(s1 > 0.2)]), "s4 hf": hf_rms(t, s4, 0.1, 3, 5),
-            "s4 mean": window_mean(t, s4, 3, 5)}
+            "s4 mean": window_mean(t, s4, 3, 5), "persistence": pers, "change near surface": surf,
+            "change near walls": wall}
 
 
 def fmt(v, digits=3):
@@ -160,7 +180,8 @@ def main():
                 cells[cfg] = (done, len(ms) - len(done))
             if not cells:
                 continue
-            for metric in ("s1 hf", "s1 mean", "impact", "s4 hf", "s4 mean"):
+            for metric in ("s1 hf", "s1 mean", "impact", "s4 hf", "s4 mean", "persistence", "change near surface",
+                           "change near walls"):
                 row = []
                 for cfg in CONFIGS:
                     done, failed = cells[cfg]

@@ -45,6 +45,7 @@ std::vector<std::string> diagnostic_columns(const CaseConfig& c) {
   if (c.kind == CaseKind::solitary_wave) cols.insert(cols.end(), {"piston_x", "crest_x", "crest_height", "crest_x_analytical"});
   cols.insert(cols.end(), {"max_speed", "ppe_iterations"});
   if (c.departs_from_ppe()) cols.insert(cols.end(), {"pressure_source", "gnn_residual", "previous_residual"});
+  cols.insert(cols.end(), {"persistence", "change_near_surface", "change_near_wall"});
   return cols;
 }
 
@@ -193,6 +194,7 @@ class Run {
       }
       row.insert(row.end(), {d.max_speed, double(d.ppe_iterations)});
       if (config_.departs_from_ppe()) row.insert(row.end(), {double(static_cast<int>(report.pressure_source)), report.gnn_residual, report.previous_residual});
+      row.insert(row.end(), {report.persistence, report.change_near_surface, report.change_near_wall});
       diagnostics_.row(t, row);
       if (initial_volume_ > 0.0)
         stats_.volume_error_max = std::max(stats_.volume_error_max, std::abs(d.volume - initial_volume_) / initial_volume_);

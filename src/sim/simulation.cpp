@@ -180,8 +180,10 @@ StepReport Simulation::step() {
   const std::vector<double>& laplacian = cq_scheme_ ? cq_.laplacian_coefficients() : lap_;
   const PpeInputs in{P, list_, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
   if (record_) p_previous_.assign(P.p.begin(), P.p.end());
+  p_step_start_.assign(P.p.begin(), P.p.begin() + static_cast<std::ptrdiff_t>(nf));
   solve_pressure(in, report);
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
+  measure_persistence(report);
   if (record_) fill_record(p_previous_);
   t0 = clock_type::now();
   if (cq_scheme_) cq_.gradient(ctx, P.p.data(), gx_.data(), gy_.data());
@@ -287,6 +289,30 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     }
   }
   report.pressure_seconds = timings_.pressure() - before;
+}
+
+void Simulation::measure_persistence(StepReport& report) const {
+  const Particles& P = particles_;
+  const std::size_t nf = P.n_fluid;
+  double change = 0.0, dynamic = 0.0, surface = 0.0, wall = 0.0;
+  for (std::size_t i = 0; i < nf; ++i) {
+    if (P.free_surface[i]) continue;
+    const double d = P.p[i] - p_step_start_[i], q = P.p[i] - P.p_s[i];
+    bool near_surface = false, near_wall = false;
+    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      if (pairs_.w[k] <= 0.0) continue;
+      const std::uint32_t j = list_.index[k];
+      if (j >= nf) near_wall = true;
+      else if (P.free_surface[j]) near_surface = true;
+    }
+    change += d * d;
+    dynamic += q * q;
+    if (near_surface) surface += d * d;
+    else if (near_wall) wall += d * d;
+  }
+  report.persistence = dynamic > 0.0 ? std::sqrt(change / dynamic) : 0.0;
+  report.change_near_surface = change > 0.0 ? surface / change : 0.0;
+  report.change_near_wall = change > 0.0 ? wall / change : 0.0;
 }
 
 void Simulation::fill_record(const std::vector<double>& p_previous) {

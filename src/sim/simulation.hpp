@@ -64,6 +64,12 @@ struct StepReport {
   double gnn_residual = 0.0;
   double previous_residual = 0.0;  // that of the previous step's pressure in this step's system (likewise)
   double pressure_seconds = 0.0;  // the pressure stage of this step
+  // Persistence: ||p^{n+1} - p^n|| / ||p^{n+1} - p_s^{n+1}|| over the fluid particles off the free
+  // surface at n+1 (0 where the dynamic part is zero): how far the previous pressure is from this
+  // step's, relative to the part of it a network predicts. The shares of ||p^{n+1} - p^n||^2
+  // carried by particles with a free-surface neighbour, and by the others with a wall neighbour
+  // (the rest is the bulk), say where the change sits.
+  double persistence = 0.0, change_near_surface = 0.0, change_near_wall = 0.0;
 };
 
 // The inputs and the result of one pressure solve, particle by particle in the simulation's
@@ -123,6 +129,7 @@ class Simulation {
   // Puts the wall particles where their bodies are at time t, with the bodies' velocity and acceleration.
   void place_walls(double t);
   void fill_record(const std::vector<double>& p_previous);
+  void measure_persistence(StepReport& report) const;
   // The pressure at r* by the configured mode; fills the report's PPE and pressure fields.
   void solve_pressure(const PpeInputs& in, StepReport& report);
 
@@ -153,7 +160,7 @@ class Simulation {
 
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
-  std::vector<double> scratch_d_, p_previous_, p_before_gnn_;
+  std::vector<double> scratch_d_, p_previous_, p_before_gnn_, p_step_start_;
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;
