@@ -27,6 +27,9 @@ expect column_too_high "does not fit the tank" "$base" --set geometry.column_hei
 expect too_many_particles "max_particles" "$base" --set resolution.dx=0.00002
 expect unknown_set_key "unknown key" "$base" --set solver.sheme=cq
 expect missing_file "cannot open" "$work/no_such_case.toml"
+expect speed_floor_above_one "solver.shifting_speed_floor: must lie in \[0, 1\]" "$base" --set solver.shifting_speed_floor=2
+expect jitter_too_large "resolution.jitter: must lie in \[0, 0.25\]" "$base" --set resolution.jitter=0.5
+expect negative_jitter_seed "resolution.jitter_seed: must not be negative" "$base" --set resolution.jitter_seed=-1
 expect resume_without_checkpoint "no checkpoint" "$base" --resume
 expect unknown_pressure_mode "unknown pressure mode 'magic'" "$base" --set solver.pressure=magic
 expect gnn_without_model "needs a model file" "$base" --set solver.pressure=hybrid

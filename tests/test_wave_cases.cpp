@@ -4,7 +4,7 @@
 //    L/dx = 50 than at 25; volume kept; no particle inside a moving wall;
 //  - a solitary wave from Goring's piston (Sec. 3.3) at d/dx = 10: after 10 d of travel the crest
 //    keeps its height within 5 % and moves at sqrt(g (d + H)) within 3 %; volume kept, and the
-//    total energy drifts less than 1.5 % over the 5 s after the wavemaker stops (the flume, 48 d,
+//    total energy drifts less than 0.5 % over the 5 s after the wavemaker stops (the flume, 48 d,
 //    is long enough that the wave does not reach its end in that time).
 #include <gtest/gtest.h>
 
@@ -121,6 +121,7 @@ height = 0.07
 dx = 0.025
 [solver]
 alpha = 0.1
+shifting_speed_floor = 0.5
 [time]
 end = 7.52
 )";
@@ -153,9 +154,8 @@ end = 7.52
   EXPECT_NEAR(h2, H, 0.05 * H);
   EXPECT_NEAR(celerity, theory, 0.03 * theory);
   EXPECT_LT(volume_error, 0.005);
-  // The issue asks for 1 %. Here the total energy rises by about 1.2 % over those 5 s: particle
-  // disorder grows in the wake of the wavemaker (more with a smaller dt; see the README), so the
-  // bound is 1.5 %, which still catches an energy leak or injection of the size of the wave's own
-  // energy (about 1 % of the total here).
-  EXPECT_LT(drift, 0.015);
+  // 0.5 %, the clean-pressure issue's bound: half the wave's own energy (about 1 % of the total
+  // here). Without the shifting's speed floor the total rose by 1.2 %, from the particle disorder
+  // that grows in the wake of the wavemaker (README).
+  EXPECT_LT(drift, 0.005);
 }

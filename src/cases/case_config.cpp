@@ -124,6 +124,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.shifting", c.shifting);
   get(r, root, "solver.shifting_coefficient", c.shifting_coefficient);
   get(r, root, "solver.free_surface_shifting", c.free_surface_shifting);
+  get(r, root, "solver.shifting_speed_floor", c.shifting_speed_floor);
 }
 
 void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
@@ -184,6 +185,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (!(c.tolerance > 0.0 && c.tolerance < 1.0)) r.fail("solver.tolerance", r.where(root, "solver.tolerance"), "must lie in (0, 1)");
   if (c.max_iterations <= 0) r.fail("solver.max_iterations", r.where(root, "solver.max_iterations"), "must be positive");
   if (!(c.alpha >= 0.0 && c.alpha <= 1.0)) r.fail("solver.alpha", r.where(root, "solver.alpha"), "must lie in [0, 1]");
+  if (!(c.shifting_speed_floor >= 0.0 && c.shifting_speed_floor <= 1.0))
+    r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
+           fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));
   if (c.shifting_coefficient < 0.0) r.fail("solver.shifting_coefficient", r.where(root, "solver.shifting_coefficient"), "must not be negative");
 }
 

@@ -107,6 +107,7 @@ struct CaseConfig {
   bool shifting = true;
   double shifting_coefficient = 2.0;
   bool free_surface_shifting = true;
+  double shifting_speed_floor = 0.0;  // the fraction of the largest fluid speed below which D stops falling
   // [[probes]], [[obstacles]]
   std::vector<ProbeConfig> probes;
   std::vector<ObstacleConfig> obstacles;

@@ -16,6 +16,9 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
   const double R = params_.tensile, inv_wdx = 1.0 / w_dx_;
   const double cap = params_.max_shift * P.dx, surface_cap = params_.max_surface_shift * P.dx;
 
+  double max_speed2 = 0.0;
+  for (std::size_t i = 0; i < nf; ++i) max_speed2 = std::max(max_speed2, P.u[i] * P.u[i] + P.v[i] * P.v[i]);
+  const double speed_floor = params_.speed_floor * std::sqrt(max_speed2);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     sx_[i] = sy_[i] = 0.0;
@@ -33,7 +36,7 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
       cx += a * pg.rx[k]; cy += a * pg.ry[k];
       nx += pg.f[k] * pg.rx[k]; ny += pg.f[k] * pg.ry[k];
     }
-    const double speed = std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]);
+    const double speed = std::max(std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]), speed_floor);
     const double D = params_.coefficient * h_ * speed * dt;
     double dx = -D * vol * cx, dy = -D * vol * cy;
     if (near || P.free_surface[i]) {

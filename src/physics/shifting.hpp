@@ -1,6 +1,13 @@
 #pragma once
 // Particle shifting of the Fickian type (Lind et al. 2012, with the diffusion coefficient of
-// Skillen et al. 2013): delta r_i = -D_i grad C_i, D_i = A h |u_i| dt, with the anti-clustering
+// Skillen et al. 2013): delta r_i = -D_i grad C_i, D_i = A h max(|u_i|, f U_max) dt, with the
+// floor f U_max a fraction of the largest fluid speed (Xu et al. 2009 scale the shift with U_max
+// alone). Skillen's |u_i| vanishes at stagnation points, where particles cluster: after a dam
+// break's impact the corner under the sensors held density ratios of 1.1-1.3, whose PPE sources
+// shifted the whole wall pressure from one step to the next. The floor is off by default (f = 0)
+// and set by the sloshing and solitary-wave case files, where it was measured to help: on the
+// Lobovsky dam break it also smoothed sensor 1, but the cq run's volume error rose to 1.24 % and
+// a freshly trained network's guarded hybrid gained 7.5 % energy (README). The anti-clustering
 // term grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^4) grad_i W_ij, R = 0.2. On free-surface
 // particles and their neighbours only the component tangential to the surface is kept (Lind et
 // al. 2012; the normal is the direction of sum_j V_j grad_i W_ij, which the truncated support
@@ -22,6 +29,7 @@ namespace isph {
 struct ShiftingParameters {
   bool enabled = true;
   double coefficient = 2.0;  // A
+  double speed_floor = 0.0;  // f
   bool free_surface = true;  // shift free-surface particles along the surface
   double tensile = 0.2;      // R
   double max_shift = 0.2;    // in units of dx

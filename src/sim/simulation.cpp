@@ -33,6 +33,7 @@ ShiftingParameters shifting_parameters(const CaseConfig& c) {
   s.enabled = c.shifting;
   s.coefficient = c.shifting_coefficient;
   s.free_surface = c.free_surface_shifting;
+  s.speed_floor = c.shifting_speed_floor;
   return s;
 }
 
