@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <numbers>
+#include <random>
 #include <unordered_map>
 
 

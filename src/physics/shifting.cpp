@@ -23,7 +23,6 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
   for (std::size_t i = 0; i < nf; ++i) {
     sx_[i] = sy_[i] = 0.0;
     if (P.free_surface[i] && !params_.free_surface) continue;
-
     double cx = 0.0, cy = 0.0, nx = 0.0, ny = 0.0;
     bool near = false;
     for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
