@@ -17,7 +17,8 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
   const double cap = params_.max_shift * P.dx, surface_cap = params_.max_surface_shift * P.dx;
 
   double max_speed2 = 0.0;
-  for (std::size_t i = 0; i < nf; ++i) max_speed2 = std::max(max_speed2, P.u[i] * P.u[i] + P.v[i] * P.v[i]);
+  if (params_.speed_floor > 0.0)
+    for (std::size_t i = 0; i < nf; ++i) max_speed2 = std::max(max_speed2, P.u[i] * P.u[i] + P.v[i] * P.v[i]);
   const double speed_floor = params_.speed_floor * std::sqrt(max_speed2);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {

@@ -180,8 +180,7 @@ StepReport Simulation::step() {
   timings_.operators += seconds_since(t0);
   const std::vector<double>& laplacian = cq_scheme_ ? cq_.laplacian_coefficients() : lap_;
   const PpeInputs in{P, list_, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
-  if (record_) p_previous_.assign(P.p.begin(), P.p.end());
-  p_step_start_.assign(P.p.begin(), P.p.begin() + static_cast<std::ptrdiff_t>(nf));
+  p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
   solve_pressure(in, report);
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
   measure_persistence(report);
@@ -298,7 +297,7 @@ void Simulation::measure_persistence(StepReport& report) const {
   double change = 0.0, dynamic = 0.0, surface = 0.0, wall = 0.0;
   for (std::size_t i = 0; i < nf; ++i) {
     if (P.free_surface[i]) continue;
-    const double d = P.p[i] - p_step_start_[i], q = P.p[i] - P.p_s[i];
+    const double d = P.p[i] - p_previous_[i], q = P.p[i] - P.p_s[i];
     bool near_surface = false, near_wall = false;
     for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
       if (pairs_.w[k] <= 0.0) continue;

@@ -160,7 +160,7 @@ class Simulation {
 
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
-  std::vector<double> scratch_d_, p_previous_, p_before_gnn_, p_step_start_;
+  std::vector<double> scratch_d_, p_previous_, p_before_gnn_;
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;
