@@ -38,4 +38,22 @@ inline CaseConfig dam_break_config(double length, double height, double width, d
   return c;
 }
 
+// The swaying tank of the paper's Sec. 3.2 (L = 1 m, D = L, d = 0.5 L, a = 0.01 L,
+// omega = 0.8 omega_1) at L/dx = 50, as case-file text; a test appends its [fluid], [solver],
+// [time] and [[probes]] tables.
+inline std::string sloshing_s32_tank_toml() {
+  return R"([case]
+kind = "sloshing"
+[geometry]
+tank_length = 1.0
+tank_height = 1.0
+water_depth = 0.5
+[motion]
+amplitude = 0.01
+omega_ratio = 0.8
+[resolution]
+dx = 0.02
+)";
+}
+
 }  // namespace isph::test

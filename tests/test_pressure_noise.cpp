@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cases/case_config.hpp"
+#include "physics_helpers.hpp"
 #include "sim/observers.hpp"
 #include "sim/simulation.hpp"
 
@@ -49,18 +50,7 @@ std::pair<double, double> moving_average_split(const std::vector<double>& p, std
 }
 
 NoiseResult run_sloshing(const char* scheme) {
-  const std::string text = R"([case]
-kind = "sloshing"
-[geometry]
-tank_length = 1.0
-tank_height = 1.0
-water_depth = 0.5
-[motion]
-amplitude = 0.01
-omega_ratio = 0.8
-[resolution]
-dx = 0.02
-[solver]
+  const std::string text = isph::test::sloshing_s32_tank_toml() + R"([solver]
 alpha = 0.01
 [time]
 end = 5.0
@@ -78,26 +68,16 @@ x = 0.0
   Simulation sim(c);
   const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
   const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
-  std::vector<double> pressure, gauge, p_previous;
+  std::vector<double> pressure, gauge;
   double persistence_sum = 0.0;
   std::size_t persistence_steps = 0;
   for (std::size_t s = 0; s < steps; ++s) {
-    sim.step();
+    const StepReport report = sim.step();
     EXPECT_FALSE(sim.check_state().has_value());
-    const Particles& P = sim.particles();
-    if (sim.step_index() > first && !p_previous.empty()) {
-      double change = 0.0, dynamic = 0.0;
-      for (std::size_t i = 0; i < P.n_fluid; ++i) {
-        if (P.free_surface[i]) continue;
-        const double d = P.p[i] - p_previous[P.id[i]], q = P.p[i] - P.p_s[i];
-        change += d * d;
-        dynamic += q * q;
-      }
-      persistence_sum += std::sqrt(change / dynamic);
+    if (sim.step_index() > first) {
+      persistence_sum += report.persistence;
       ++persistence_steps;
     }
-    p_previous.resize(P.n_fluid);
-    for (std::size_t i = 0; i < P.n_fluid; ++i) p_previous[P.id[i]] = P.p[i];
     const NeighbourSearch& search = sim.search_at_current_positions();
     const std::vector<double> v = sample_probes(sim, search, c.probes, c.still_water_level());
     pressure.push_back(v[0]);

@@ -13,6 +13,7 @@
 #include "analysis/sloshing_linear.hpp"
 #include "analysis/solitary_wave.hpp"
 #include "cases/case_config.hpp"
+#include "physics_helpers.hpp"
 #include "sim/observers.hpp"
 #include "sim/reference_solution.hpp"
 #include "sim/simulation.hpp"
@@ -29,19 +30,8 @@ struct SloshingResult {
 };
 
 SloshingResult run_sloshing(double dx, const char* scheme = "conventional") {
-  const std::string text = R"([case]
-kind = "sloshing"
-[fluid]
+  const std::string text = isph::test::sloshing_s32_tank_toml() + R"([fluid]
 turbulence = "sps"
-[geometry]
-tank_length = 1.0
-tank_height = 1.0
-water_depth = 0.5
-[motion]
-amplitude = 0.01
-omega_ratio = 0.8
-[resolution]
-dx = 0.02
 [solver]
 alpha = 0.1
 [time]
