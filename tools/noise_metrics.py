@@ -34,8 +34,3 @@ def noise_index(t, p, width, t0, t1):
     raw, mean = _moving_average(t, p, width, t0, t1)
     return float(np.sqrt(np.mean((raw - mean) ** 2)) / np.std(mean))
 
-
-def window_mean(t, p, t0, t1):
-    t = np.asarray(t, dtype=float)
-    sel = (t >= t0) & (t <= t1)
-    return float(np.mean(np.asarray(p, dtype=float)[sel]))

@@ -19,7 +19,7 @@ surface) averaged over the steps of the same windows, and the shares of the chan
 particles next to the free surface and next to walls.
 Definitions (the clean-pressure issue's): the noise index is rms(p - p_bar) / std(p_bar), p_bar the
 centred moving average over 0.05 s (sloshing) or 0.1 in t sqrt(g/H) (dam break), counting the
-samples whose window lies inside the window; the hf rms is rms(p - p_bar). --quick (CI) runs the
+samples whose window lies inside the window; the hf rms is rms(p - p_bar). --quick runs the
 sloshing to 5 s and two seeds. Complete runs in DIR are reused. Run with /usr/bin/python3.
 """
 import argparse
@@ -29,12 +29,12 @@ import os
 import subprocess
 import sys
 
-from noise_metrics import hf_rms, noise_index, window_mean
+from noise_metrics import hf_rms, noise_index
+from plot_lobovsky import G, H, RHO, impact_and_mean
 from plotting import np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-G, H_LOB, RHO_LOB = 9.81, 0.3, 997.0
 
 CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
@@ -105,16 +105,16 @@ def sloshing_metrics(run_dir, end):
 def lobovsky_metrics(run_dir):
     _, ok = status(run_dir)
     p = probes(run_dir)
-    t = p["time"] * np.sqrt(G / H_LOB)
-    s1 = p["sensor1"] / (RHO_LOB * G * H_LOB)
-    s4 = p["sensor4"] / (RHO_LOB * G * H_LOB)
+    t = p["time"] * np.sqrt(G / H)
+    s1 = p["sensor1"] / (RHO * G * H)
+    s4 = p["sensor4"] / (RHO * G * H)
     if not ok or t[-1] < 5.05:
         return None
-    pers, surf, wall = persistence(run_dir, 3.0, 5.0, np.sqrt(G / H_LOB))
-    return {"s1 hf": hf_rms(t, s1, 0.1, 3, 5), "s1 mean": window_mean(t, s1, 3, 5),
-            "impact": float(t[np.argmax(s1 > 0.2)]), "s4 hf": hf_rms(t, s4, 0.1, 3, 5),
-            "s4 mean": window_mean(t, s4, 3, 5), "persistence": pers, "change near surface": surf,
-            "change near walls": wall}
+    impact, s1_mean = impact_and_mean(t, s1)
+    pers, surf, wall = persistence(run_dir, 3.0, 5.0, np.sqrt(G / H))
+    return {"s1 hf": hf_rms(t, s1, 0.1, 3, 5), "s1 mean": s1_mean, "impact": float(impact),
+            "s4 hf": hf_rms(t, s4, 0.1, 3, 5), "s4 mean": impact_and_mean(t, s4)[1], "persistence": pers,
+            "change near surface": surf, "change near walls": wall}
 
 
 def fmt(v, digits=3):
