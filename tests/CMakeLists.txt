@@ -34,6 +34,7 @@ target_compile_definitions(isph_learn_tests PRIVATE ISPH_CASES_DIR="${CMAKE_SOUR
 gtest_discover_tests(isph_learn_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
+add_test(NAME cli_generate_default_dx COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_default_dx.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_resume.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 set_tests_properties(cli_resume PROPERTIES TIMEOUT 600)
 add_test(NAME cli_generalisation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generalisation.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)

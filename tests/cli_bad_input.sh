@@ -30,7 +30,9 @@ expect missing_file "cannot open" "$work/no_such_case.toml"
 expect speed_floor_above_one "solver.shifting_speed_floor: must lie in \[0, 1\]" "$base" --set solver.shifting_speed_floor=2
 expect jitter_too_large "resolution.jitter: must lie in \[0, 0.25\]" "$base" --set resolution.jitter=0.5
 expect negative_jitter_seed "resolution.jitter_seed: must not be negative" "$base" --set resolution.jitter_seed=-1
-expect resume_without_checkpoint "no checkpoint" "$base" --resume
+expect resume_without_checkpoint "holds no run to resume" "$base" --resume
+expect negative_checkpoint_wall_interval "time.checkpoint_wall_interval: must not be negative" "$base" --set time.checkpoint_wall_interval=-1
+expect both_checkpoint_intervals "applies only where time.checkpoint_interval is left out" "$base" --set time.checkpoint_interval=0.1 --set time.checkpoint_wall_interval=60
 expect unknown_pressure_mode "unknown pressure mode 'magic'" "$base" --set solver.pressure=magic
 expect gnn_without_model "needs a model file" "$base" --set solver.pressure=hybrid
 expect missing_model "$work/no_such_model.h5: no such file" "$base" --set solver.pressure=gnn --set solver.model="$work/no_such_model.h5"

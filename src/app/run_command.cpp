@@ -63,7 +63,8 @@ class Run {
     total_steps_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(config_.end / dt_ - 1e-9)));
     frame_every_ = steps_for(config_.output_interval, dt_);
     sample_every_ = std::max<std::int64_t>(1, steps_for(config_.sample_interval, dt_));
-    checkpoint_every_ = steps_for(config_.checkpoint_interval, dt_);
+    checkpoint_every_ = config_.checkpoint_interval ? steps_for(*config_.checkpoint_interval, dt_) : 0;
+    checkpoint_wall_seconds_ = config_.checkpoint_interval ? 0.0 : config_.checkpoint_wall_interval;
   }
 
   const Simulation& simulation() const { return sim_; }
@@ -80,7 +81,7 @@ class Run {
   }
 
   void resume(const Checkpoint& c) {
-    sim_.restore(c.particles, c.clock);
+    sim_.restore(c.particles, c.clock, c.neighbours);
     frames_ = c.frames;
     stats_ = c.stats;
     initial_volume_ = c.initial_volume;
@@ -94,6 +95,7 @@ class Run {
 
   int loop() {
     const auto t0 = std::chrono::steady_clock::now();
+    auto last_checkpoint = t0;
     const std::int64_t first = sim_.step_index();
     Progress progress(total_steps_ * dt_, total_steps_, first, opt_.quiet);
     bool warned_cfl = false, warned_ppe = false;
@@ -135,9 +137,14 @@ class Run {
       }
       const bool last = step == total_steps_;
       observe(report, last || step % sample_every_ == 0, last || (frame_every_ > 0 && step % frame_every_ == 0));
-      if (checkpoint_every_ > 0 && step % checkpoint_every_ == 0 && !last) {
+      // A checkpoint changes nothing in the run (see Simulation::restore), so one taken by the
+      // wall clock, at a step that differs from run to run, leaves the outputs as they were.
+      const bool due = (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) ||
+                       (checkpoint_wall_seconds_ > 0.0 && seconds_since(last_checkpoint) >= checkpoint_wall_seconds_);
+      if (due && !last) {
         elapsed_ = stats_.wall_seconds + seconds_since(t0);
         checkpoint();
+        last_checkpoint = std::chrono::steady_clock::now();
       }
       progress.update(sim_.time(), step);
     }
@@ -146,6 +153,7 @@ class Run {
     probes_.flush();
     diagnostics_.flush();
     write_summary("ok", "");
+    fs::remove(out_ / "checkpoint.bin");  // stale now: --resume finds the finished run in summary.json
     return 0;
   }
 
@@ -226,12 +234,15 @@ class Run {
   }
 
   void checkpoint() {
+    const auto t0 = std::chrono::steady_clock::now();
+    ++stats_.checkpoints_written;
     probes_.flush();
     diagnostics_.flush();
     Checkpoint c;
     c.case_fingerprint = fingerprint_;
     c.clock = sim_.clock();
     c.particles = sim_.particles();
+    c.neighbours = sim_.neighbour_build_positions();
     c.frames = frames_;
     c.probes_bytes = probes_.size();
     c.diagnostics_bytes = diagnostics_.size();
@@ -239,9 +250,7 @@ class Run {
     c.stats = stats_;
     c.stats.wall_seconds = elapsed_;
     save_checkpoint(out_ / "checkpoint.bin", c);
-    // Both the interrupted and the uninterrupted run rebuild their neighbour lists here, so they
-    // stay identical to the last bit.
-    sim_.force_neighbour_rebuild();
+    stats_.checkpoint_seconds += seconds_since(t0);
   }
 
   void write_summary(const std::string& status, const std::string& reason) {
@@ -260,6 +269,7 @@ class Run {
     j["ppe_iterations_mean"] = steps > 0 ? double(stats_.ppe_iterations_sum) / double(steps) : 0.0;
     j["volume_error_max"] = stats_.volume_error_max;
     j["case"] = config_.name;
+    j["case_fingerprint"] = fingerprint_digest(fingerprint_);
     j["version"] = ISPH_VERSION;
     j["dx"] = config_.dx;
     j["dt"] = dt_;
@@ -282,6 +292,8 @@ class Run {
     j["wall_crossings"] = stats_.wall_crossings;
     j["wall_penetration_max"] = stats_.wall_penetration_max;
     j["cfl_max"] = stats_.cfl_max;
+    j["checkpoints_written"] = stats_.checkpoints_written;
+    j["checkpoint_seconds"] = stats_.checkpoint_seconds;
     j["threads"] = omp_get_max_threads();
     j["kind"] = to_string(config_.kind);
     const GoringPiston* piston = sim_.motions().piston();
@@ -301,10 +313,28 @@ class Run {
   fs::path out_;
   double dt_ = 0.0, initial_volume_ = 0.0, elapsed_ = 0.0;
   std::int64_t total_steps_ = 0, frame_every_ = 0, sample_every_ = 1, checkpoint_every_ = 0;
+  double checkpoint_wall_seconds_ = 0.0;
   CsvLog probes_, diagnostics_;
   std::vector<FrameEntry> frames_;
   RunStatistics stats_;
 };
+
+// What DIR/summary.json says of the run there: whether it finished, and the digest of its case.
+struct RunOnRecord {
+  bool finished = false;
+  std::string fingerprint;
+};
+
+RunOnRecord finished_run(const fs::path& dir) {
+  RunOnRecord r;
+  const std::string text = read_text_file(dir / "summary.json");
+  if (text.empty()) return r;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (!j.is_object()) return r;
+  r.finished = j.value("status", "") == "ok";
+  r.fingerprint = j.value("case_fingerprint", "");
+  return r;
+}
 
 }  // namespace
 
@@ -324,16 +354,37 @@ int run_command(const RunOptions& options) {
 
   Checkpoint checkpoint;
   if (o.resume) {
-    try {
-      checkpoint = load_checkpoint(fs::path(o.out_dir) / "checkpoint.bin");
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "error: cannot resume: {}\n", e.what());
-      return 2;
+    const fs::path dir = o.out_dir, file = dir / "checkpoint.bin";
+    const RunOnRecord done = finished_run(dir);
+    if (done.finished && done.fingerprint == fingerprint_digest(fingerprint)) {
+      fmt::print(stderr, "{}: this run finished already (summary.json: status ok); nothing to resume\n", dir.string());
+      return 0;
     }
-    if (checkpoint.case_fingerprint != fingerprint) {
-      fmt::print(stderr, "error: cannot resume: {} was written for another case file or other --set values\n",
-                 (fs::path(o.out_dir) / "checkpoint.bin").string());
-      return 2;
+    if (!fs::exists(file)) {
+      if (done.finished) {
+        fmt::print(stderr, "error: cannot resume: {} holds a finished run of another case file or other --set values\n",
+                   dir.string());
+        return 2;
+      }
+      if (!fs::exists(dir / "probes.csv")) {
+        fmt::print(stderr, "error: cannot resume: {} holds no run to resume (no checkpoint.bin, no probes.csv)\n", dir.string());
+        return 2;
+      }
+      fmt::print(stderr, "{}: no checkpoint yet (the run stopped before its first one); starting from the beginning\n",
+                 file.string());
+      o.resume = false;
+    } else {
+      try {
+        checkpoint = load_checkpoint(file);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "error: cannot resume: {}\n", e.what());
+        return 2;
+      }
+      if (checkpoint.case_fingerprint != fingerprint) {
+        fmt::print(stderr, "error: cannot resume: {} was written for another case file or other --set values\n",
+                   file.string());
+        return 2;
+      }
     }
   }
   try {
@@ -344,8 +395,8 @@ int run_command(const RunOptions& options) {
     }
     if (o.resume) {
       run.resume(checkpoint);
-      if (!o.quiet) fmt::print(stderr, "resuming {} at step {} (t = {:.4f} s)\n", config.name, checkpoint.clock.step,
-                               double(checkpoint.clock.step) * config.time_step());
+      fmt::print(stderr, "resuming {} at step {} (t = {:.4f} s)\n", config.name, checkpoint.clock.step,
+                 double(checkpoint.clock.step) * config.time_step());
     } else {
       run.start_fresh();
     }

@@ -102,7 +102,11 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "time.dt", c.dt);
   get(r, root, "time.output_interval", c.output_interval);
   get(r, root, "time.sample_interval", c.sample_interval);
-  get(r, root, "time.checkpoint_interval", c.checkpoint_interval);
+  if (root.at_path("time.checkpoint_interval").node()) {
+    c.checkpoint_interval.emplace();
+    get(r, root, "time.checkpoint_interval", *c.checkpoint_interval);
+  }
+  get(r, root, "time.checkpoint_wall_interval", c.checkpoint_wall_interval);
   get(r, root, "time.profile_times", c.profile_times);
   get(r, root, "analysis.error_start", c.error_start);
   get(r, root, "analysis.error_end", c.error_end);
@@ -143,10 +147,13 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   require_positive(r, root, "time.end", c.end);
   if (c.dt < 0.0 || (root.at_path("time.dt").node() && !(c.dt > 0.0)))
     r.fail("time.dt", r.where(root, "time.dt"), "must be positive (leave it out for dt = 0.1 dx)");
-  for (const char* k : {"time.output_interval", "time.sample_interval", "time.checkpoint_interval"}) {
+  for (const char* k : {"time.output_interval", "time.sample_interval", "time.checkpoint_interval", "time.checkpoint_wall_interval"}) {
     const double v = root.at_path(k).value<double>().value_or(0.0);
     if (v < 0.0 || !std::isfinite(v)) r.fail(k, r.where(root, k), "must not be negative");
   }
+  if (c.checkpoint_interval && root.at_path("time.checkpoint_wall_interval").node())
+    r.fail("time.checkpoint_wall_interval", r.where(root, "time.checkpoint_wall_interval"),
+           "applies only where time.checkpoint_interval is left out (give one of the two)");
   for (std::size_t i = 0; i < c.profile_times.size(); ++i) {
     const double t = c.profile_times[i];
     if (t < 0.0 || !std::isfinite(t) || (i > 0 && t <= c.profile_times[i - 1]))

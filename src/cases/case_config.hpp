@@ -5,6 +5,7 @@
 // and, where known, the line.
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -79,7 +80,10 @@ struct CaseConfig {
   double dt = 0.0;  // 0: 0.1 * dx (s, dx in m)
   double output_interval = 0.0;  // 0: frames at start and end only
   double sample_interval = 0.0;  // probes and diagnostics; 0: every step
-  double checkpoint_interval = 0.0;  // simulated seconds; 0: none
+  // Checkpoints: every checkpoint_interval simulated seconds where that key is given (0: none),
+  // and otherwise every checkpoint_wall_interval wall-clock seconds (0: none).
+  std::optional<double> checkpoint_interval;
+  double checkpoint_wall_interval = 300.0;
   std::vector<double> profile_times;  // free-surface profiles written at these times (s)
   // [analysis] the window of the elevation error against the analytical solution (s; end 0: run end)
   double error_start = 0.0, error_end = 0.0;

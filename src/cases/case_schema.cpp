@@ -100,6 +100,7 @@ const std::vector<KeySpec>& case_keys() {
       {"time", "output_interval", Type::number, kAll, 0},
       {"time", "sample_interval", Type::number, kAll, 0},
       {"time", "checkpoint_interval", Type::number, kAll, 0},
+      {"time", "checkpoint_wall_interval", Type::number, kAll, 0},
       {"time", "profile_times", Type::number_array, kAll, 0},
       {"analysis", "error_start", Type::number, kSlosh | kWave, 0},
       {"analysis", "error_end", Type::number, kSlosh | kWave, 0},

@@ -121,6 +121,7 @@ void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases
   m["seed"] = spec.seed;
   m["scheme"] = spec.scheme;
   m["dx"] = spec.dx;
+  m["dx_source"] = spec.dx_source;
   m["dt"] = dt;
   m["frames"] = spec.frames;
   m["frame_interval"] = spec.frame_interval;

@@ -167,8 +167,17 @@ SweepSpec load_sweep_spec(const std::string& path, const std::vector<std::string
   if (s.frames < 1) fail(path, "sweep.frames must be at least 1");
   s.frame_interval = number(need("frame_interval"), path, "sweep.frame_interval");
   if (!(s.frame_interval > 0.0)) fail(path, "sweep.frame_interval must be positive");
-  s.dx = number(need("dx"), path, "sweep.dx");
-  if (!(s.dx > 0.0)) fail(path, "sweep.dx must be positive");
+  if (const toml::node* n = sw->get("dx")) {
+    s.dx = number(*n, path, "sweep.dx");
+    if (!(s.dx > 0.0)) fail(path, "sweep.dx must be positive");
+  } else {
+    try {
+      s.dx = load_case(s.base_case).dx;
+    } catch (const CaseError& e) {
+      fail(path, std::string("sweep.base_case: ") + e.what());
+    }
+    s.dx_source = "base case resolution.dx";
+  }
   if (const auto* n = sw->get("scheme")) {
     auto v = n->value<std::string>();
     if (!v || (*v != "cq" && *v != "conventional")) fail(path, "sweep.scheme must be \"cq\" or \"conventional\"");

@@ -9,7 +9,7 @@
 //   frames = 128            # recorded pressure solves per trajectory
 //   frame_interval = 0.006  # simulated seconds between them
 //   scheme = "cq"           # "cq" (default) or "conventional"
-//   dx = 0.02               # particle spacing [m]
+//   dx = 0.02               # particle spacing [m]; default: the base case's resolution.dx
 //   exclude_base = true     # redraw a case whose every varied value is within 1 % of the base case's
 //   [sweep.set]             # fixed case-file values
 //   "geometry.tank_length" = 2.0
@@ -42,6 +42,7 @@ struct SweepSpec {
   double frame_interval = 0.0;
   std::string scheme = "cq";
   double dx = 0.0;
+  std::string dx_source = "sweep.dx";  // or "base case resolution.dx" where the spec gives none
   bool exclude_base = true;
   std::map<std::string, SweepValue> set, vary;
 };

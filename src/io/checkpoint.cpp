@@ -9,7 +9,7 @@
 namespace isph {
 namespace {
 
-constexpr char kMagic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', '3'};
+constexpr char kMagic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', '4'};
 
 struct Writer {
   std::ostream& out;
@@ -65,6 +65,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     w.pod(c.clock.step); w.pod(c.clock.last_reorder_step);
     w.pod<std::uint64_t>(c.particles.n_fluid); w.pod(c.particles.dx); w.pod(c.particles.density);
     particle_arrays(w, c.particles);
+    w.vec(c.neighbours.x); w.vec(c.neighbours.y);
     w.pod<std::uint64_t>(c.frames.size());
     for (const FrameEntry& f : c.frames) { w.pod(f.time); w.str(f.file); }
     w.pod(c.probes_bytes); w.pod(c.diagnostics_bytes); w.pod(c.initial_volume);
@@ -72,6 +73,7 @@ void save_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     w.pod(c.stats.wall_crossings); w.pod(c.stats.cfl_max); w.pod(c.stats.wall_seconds);
     w.pod(c.stats.wall_penetration_max); w.pod(c.stats.gnn_steps); w.pod(c.stats.ppe_steps);
     w.pod(c.stats.guard_fallbacks); w.pod(c.stats.pressure_seconds);
+    w.pod(c.stats.checkpoints_written); w.pod(c.stats.checkpoint_seconds);
     out.write(kMagic, sizeof(kMagic));  // trailer: the file is complete
   }, true);
 }
@@ -95,6 +97,8 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
                         c.particles.p.size(), c.particles.free_surface.size(), c.particles.density_ratio.size()})
     r.need(s == n);
   r.need(nf <= n);
+  r.vec(c.neighbours.x); r.vec(c.neighbours.y);
+  r.need(c.neighbours.x.size() == c.neighbours.y.size());
   std::uint64_t nframes = 0;
   r.pod(nframes);
   r.need(nframes < (1u << 24));
@@ -105,6 +109,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   r.pod(c.stats.wall_crossings); r.pod(c.stats.cfl_max); r.pod(c.stats.wall_seconds);
   r.pod(c.stats.wall_penetration_max); r.pod(c.stats.gnn_steps); r.pod(c.stats.ppe_steps);
   r.pod(c.stats.guard_fallbacks); r.pod(c.stats.pressure_seconds);
+  r.pod(c.stats.checkpoints_written); r.pod(c.stats.checkpoint_seconds);
   in.read(magic, sizeof(magic));
   r.need(bool(in) && std::memcmp(magic, kMagic, sizeof(kMagic)) == 0);
   return c;

@@ -24,12 +24,16 @@ struct RunStatistics {
   // gnn_start, warm-started, guard fallbacks), guard fallbacks alone, seconds of the pressure stage.
   std::int64_t gnn_steps = 0, ppe_steps = 0, guard_fallbacks = 0;
   double pressure_seconds = 0.0;
+  // Checkpoints written before this one, and the wall-clock seconds they took.
+  std::int64_t checkpoints_written = 0;
+  double checkpoint_seconds = 0.0;
 };
 
 struct Checkpoint {
   std::string case_fingerprint;  // the case as run (file and overrides): resume refuses another
   SimulationClock clock;
   Particles particles;
+  NeighbourBuildPositions neighbours;
   std::vector<FrameEntry> frames;
   std::uint64_t probes_bytes = 0, diagnostics_bytes = 0;
   double initial_volume = 0.0;

@@ -117,10 +117,20 @@ const NeighbourSearch& Simulation::search_at_current_positions() {
   return search_;
 }
 
-void Simulation::restore(const Particles& particles, const SimulationClock& clock) {
+void Simulation::restore(const Particles& particles, const SimulationClock& clock, const NeighbourBuildPositions& built) {
   particles_ = particles;
   clock_ = clock;
-  force_rebuild_ = true;
+  force_rebuild_ = built.x.size() != particles_.size() || built.y.size() != particles_.size();
+  if (force_rebuild_) return;
+  // The lists the interrupted run had: the same positions binned and searched in the same order
+  // give the same candidate pairs in the same order.
+  Particles at_build = particles_;
+  at_build.x = built.x;
+  at_build.y = built.y;
+  search_.bin(at_build);
+  search_.build(at_build, kernel_.support() + skin_, list_);
+  x_build_ = built.x;
+  y_build_ = built.y;
 }
 
 StepReport Simulation::step() {

@@ -89,6 +89,12 @@ struct SimulationClock {
   std::int64_t last_reorder_step = 0;
 };
 
+// The positions the neighbour lists were last built from: a resumed run rebuilds the same lists
+// from them, so a checkpoint changes nothing in the run that writes it.
+struct NeighbourBuildPositions {
+  std::vector<double> x, y;
+};
+
 class Simulation {
  public:
   // With a GNN pressure mode, reads config.model (ModelFileError naming the file and the problem).
@@ -119,9 +125,10 @@ class Simulation {
 
   // Checkpoint support: the full state, and a way to put it back.
   const SimulationClock& clock() const { return clock_; }
-  void restore(const Particles& particles, const SimulationClock& clock);
-  // The next step rebuilds its neighbour lists (called where a checkpoint is written).
-  void force_neighbour_rebuild() { force_rebuild_ = true; }
+  NeighbourBuildPositions neighbour_build_positions() const { return {x_build_, y_build_}; }
+  // Puts the state back; the neighbour lists are rebuilt from `built` when it matches the
+  // particles (and from the current positions otherwise).
+  void restore(const Particles& particles, const SimulationClock& clock, const NeighbourBuildPositions& built);
 
  private:
   void ensure_neighbours(bool allow_reorder);
