@@ -52,7 +52,10 @@ set -e
 [ $rc -eq 2 ] && grep -q "holds another sweep" "$work/other.log" || { cat "$work/other.log"; echo "expected a refusal, exit 2"; exit 1; }
 cmp "$work/full/train.h5" "$work/killed/train.h5"
 
-train=(--data "$work/full" --epochs 30 --lr-step 12 --batch-frames 4 --target increment --quiet)
+# 60 epochs: the pressure of the current solver changes less from step to step, so the
+# previous-step baseline is stronger (0.077 on this test set, 0.090 before the density error was
+# measured against the rest density under the surface) and 30 epochs only tie with it.
+train=(--data "$work/full" --epochs 60 --lr-step 24 --batch-frames 4 --target increment --quiet)
 "$isph" train "${train[@]}" --out "$work/model/full.h5"
 "$isph" model info "$work/model/full.h5" > "$work/info.txt"
 cat "$work/info.txt"
@@ -61,7 +64,7 @@ err=$(metric test_rel_l2); persistence=$(metric test_persistence_rel_l2)
 echo "test relative L2 error of p - p_s: model $err, previous-step baseline $persistence, zero baseline 1"
 awk -v e="$err" -v p="$persistence" 'BEGIN { exit !(e < p && e < 1.0) }' || { echo "the model does not beat both baselines"; exit 1; }
 head -n1 "$work/model/full.training.csv" | grep -q "^epoch,train_loss,test_loss,test_rel_l2"
-test "$(wc -l < "$work/model/full.training.csv")" -eq 31
+test "$(wc -l < "$work/model/full.training.csv")" -eq 61
 
 # Kill a training run once it has checkpointed, resume it: the same final metrics.
 "$isph" train "${train[@]}" --out "$work/model/killed.h5" &

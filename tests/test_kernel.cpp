@@ -53,3 +53,31 @@ TEST(Kernel, LatticeMomentsMatchTheContinuum) {
   EXPECT_NEAR(myy, 1.0, 1.5e-2);
   EXPECT_NEAR(mxy, 0.0, 1e-12);
 }
+
+TEST(Kernel, TruncatedLatticeRatioIsTheRestDensityUnderASurface) {
+  // A particle on the surface row of a half lattice has the kernel sum of the rows at and below
+  // it; one row down, that of the rows up to one spacing above it; from the support down, the
+  // full sum. In between the ratio grows with depth, and it is continuous.
+  const double dx = 0.01;
+  const CubicSpline2D k(1.3 * dx);
+  const double full = isph::lattice_kernel_sum(k, dx);
+  auto rows_up_to = [&](int top) {  // kernel sum over the lattice rows b <= top
+    double s = 0.0;
+    for (int a = -4; a <= 4; ++a)
+      for (int b = -4; b <= top; ++b) s += k.value(dx * std::hypot(double(a), double(b)));
+    return s / full;
+  };
+  EXPECT_NEAR(isph::truncated_lattice_ratio(k, dx, 0.0), rows_up_to(0), 1e-12);
+  EXPECT_NEAR(isph::truncated_lattice_ratio(k, dx, dx), rows_up_to(1), 1e-12);
+  // On the surface the upper half of the support is empty but the particle's own row is kept.
+  EXPECT_GT(isph::truncated_lattice_ratio(k, dx, 0.0), 0.5);
+  EXPECT_LT(isph::truncated_lattice_ratio(k, dx, 0.0), 0.9);
+  EXPECT_DOUBLE_EQ(isph::truncated_lattice_ratio(k, dx, k.support()), 1.0);
+  double previous = 0.0;
+  for (double z = 0.0; z <= k.support(); z += 0.01 * dx) {
+    const double r = isph::truncated_lattice_ratio(k, dx, z);
+    EXPECT_GE(r, previous - 1e-15) << z;
+    EXPECT_LT(r - previous, z == 0.0 ? 1.0 : 0.01) << z;  // no jump between samples 0.01 dx apart
+    previous = r;
+  }
+}

@@ -109,4 +109,31 @@ TEST_P(PressureNoise, SloshingWallPressureIsSmoothOnThePapersSettings) {
 INSTANTIATE_TEST_SUITE_P(Schemes, PressureNoise, ::testing::Values("conventional", "cq"),
                          [](const auto& info) { return std::string(info.param); });
 
+// The same tank, all but still (the sway's amplitude 1e-7 m), with the shipped case's alpha = 0.1:
+// the water must stay at rest for 5 s. When the density error of the source was measured against
+// 1, the rows under the free surface (density ratio 0.990 at rest one row down) were pulled up
+// towards it, the compressed layer buckled, and from t = 2 s a row-scale zigzag grew to 0.19 m/s
+// by t = 4 s. The bound, over t in [1, 5] s (after the lattice's start-up settling, up to 5 mm/s
+// in the first 0.3 s), is a thousandth of the long-wave speed sqrt(g d) (2.2 mm/s).
+TEST_P(PressureNoise, StillTankStaysAtRestWithTheCasesAlpha) {
+  const std::string text = isph::test::sloshing_s32_tank_toml() + R"([solver]
+alpha = 0.1
+[time]
+end = 5.0
+)";
+  const CaseConfig c = parse_case(text, "still_tank.toml", {"motion.amplitude=1e-7", std::string("solver.scheme=\"") + GetParam() + "\""});
+  Simulation sim(c);
+  const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
+  const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
+  double start_up = 0.0, max_speed = 0.0;
+  for (std::size_t s = 0; s < steps; ++s) {
+    const double speed = sim.step().max_speed;
+    (s < first ? start_up : max_speed) = std::max(s < first ? start_up : max_speed, speed);
+    ASSERT_FALSE(sim.check_state().has_value());
+  }
+  std::printf("still tank, alpha = 0.1, %s: largest fluid speed %.3g m/s over t in [0, 1) s, %.3g m/s over [1, 5] s\n",
+              GetParam(), start_up, max_speed);
+  EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * 0.5));
+}
+
 }  // namespace

@@ -67,10 +67,13 @@ TEST_P(StillWaterScheme, StaysAtRestWithHydrostaticPressure) {
 
 TEST(PressureStepRecord, HoldsTheSolveInputsAndResult) {
   // In still water the recorded solve is hydrostatic: u* = g dt on fluid particles, the new
-  // pressure near p_s, gamma zero on free-surface particles, every particle once.
+  // pressure near p_s, gamma zero on free-surface particles, every particle once. The record is
+  // taken at t = 0.5 s: the initial lattice is not quite the scheme's rest state, and the top rows
+  // settle first (they rise by 0.026 dx over about 0.3 s, at up to 2 mm/s, with the density error
+  // measured against the rest density ratio under the surface).
   StillWater s;
   isph::Simulation sim(s.config);
-  for (int k = 0; k < 20; ++k) sim.step();
+  for (int k = 0; k < 500; ++k) sim.step();
   isph::PressureStepRecord r;
   sim.record_pressure_steps(&r);
   sim.step();

@@ -5,8 +5,9 @@ clean-pressure changes, side by side, and writes report.md.
 usage: noise_report.py [--out out/noise_report] [--isph build/isph] [--quick] [--seeds N]
                        [--jobs J] [--fine]
 
-"before" is the solver with the shifting of the previous version (free-surface particles not
-shifted, A = 2, no speed floor); "after" is the solver's defaults and the case files. Cases:
+"before" is the solver before the clean-pressure changes (free-surface particles not shifted, A = 2,
+no speed floor, the density error of the source measured against 1 everywhere); "after" is the
+solver's defaults and the case files. Cases:
 - sloshing Sec. 3.2 at L/dx = 50 to t = 12.516 s (t sqrt(g/L) = 39.2), probes every step, both
   schemes, with the shipped case's settings (alpha = 0.1, SPS) and with the paper's (alpha = 0.01,
   laminar): noise index of the left-wall pressure at y = d/2 over t in [1, 12.5] s, the hf rms of
@@ -38,7 +39,7 @@ ROOT = os.path.dirname(HERE)
 
 CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
-               "--set", "solver.shifting_speed_floor=0"],
+               "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false"],
     "after": [],
 }
 SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}
@@ -157,7 +158,8 @@ def main():
     lines = ["# Noise report", "",
              f"`tools/noise_report.py{' --quick' if a.quick else ''}`; sloshing to t = {end} s; "
              f"{seeds} seed(s) of a 1e-9 dx perturbation for the dam break. before: free-surface particles "
-             "not shifted, A = 2, no speed floor (the previous version); after: the defaults and the case files.", ""]
+             "not shifted, A = 2, no speed floor, density error against 1 (before the clean-pressure changes); "
+             "after: the defaults and the case files.", ""]
     lines += ["## Sloshing Sec. 3.2, L/dx = 50, left wall", "",
               "| settings | solver | metric | before | after |", "|---|---|---|---|---|"]
     for setting in SLOSHING_SETTINGS:

@@ -107,6 +107,10 @@ struct CaseConfig {
   double tolerance = 1e-6;
   int max_iterations = 2000;
   double alpha = 0.01;
+  // The density error in the source is measured against the density ratio a particle at its
+  // distance from the free surface has at rest (the kernel sum of a lattice cut by a flat
+  // surface), instead of against 1; false: against 1 everywhere.
+  bool surface_density_reference = true;
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;

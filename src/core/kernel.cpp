@@ -1,5 +1,6 @@
 #include "core/kernel.hpp"
 
+#include <cmath>
 #include <numbers>
 
 namespace isph {
@@ -13,6 +14,14 @@ double lattice_kernel_sum(const CubicSpline2D& kernel, double dx) {
   for (int a = -n; a <= n; ++a)
     for (int b = -n; b <= n; ++b) sum += kernel.value(dx * std::sqrt(double(a * a + b * b)));
   return sum;
+}
+
+double truncated_lattice_ratio(const CubicSpline2D& kernel, double dx, double depth) {
+  const int n = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+  double missing = 0.0;
+  for (int m = 1; depth + m * dx < kernel.support(); ++m)
+    for (int a = -n; a <= n; ++a) missing += kernel.value(std::hypot(dx * a, depth + m * dx));
+  return 1.0 - missing / lattice_kernel_sum(kernel, dx);
 }
 
 }  // namespace isph

@@ -40,4 +40,9 @@ class CubicSpline2D {
 // the kernel sum of a full neighbourhood, used to turn kernel sums into density ratios.
 double lattice_kernel_sum(const CubicSpline2D& kernel, double dx);
 
+// The same lattice cut by a flat free surface `depth` above the particle (its top row at that
+// height, nothing above it), as a fraction of the full sum: the density ratio a particle at that
+// depth has at rest. 1 from the kernel support down.
+double truncated_lattice_ratio(const CubicSpline2D& kernel, double dx, double depth);
+
 }  // namespace isph

@@ -75,6 +75,7 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   for (std::size_t i = 0; i < nf; ++i)
     if (particles.free_surface[i]) surface_.push_back(static_cast<std::uint32_t>(i));
   std::fill(particles.p_s.begin(), particles.p_s.end(), 0.0);
+  surface_distance_.assign(nf, 0.0);
   if (surface_.empty() || nf == 0) return;
 
   // A coarse grid over the free-surface particles, searched ring by ring from the query cell.
@@ -132,6 +133,7 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
     }
     const double z = particles.y[best_j] - py;
     particles.p_s[i] = rho * g * std::max(z, 0.0);
+    surface_distance_[i] = std::sqrt(best);
   }
 }
 

@@ -67,7 +67,8 @@ void PpeSystem::assemble(const PpeInputs& in) {
         const std::uint32_t rj = row_of_[list.index[k]];
         if (rj != no_row) { col[len] = rj; val[len] = -c; ++len; }
       }
-      const double gamma = alpha * rho0 * (1.0 - P.density_ratio[i]) / dt + (1.0 - alpha) * rho0 * in.divergence[i];
+      const double reference = in.density_reference ? in.density_reference[i] : 1.0;
+      const double gamma = alpha * rho0 * (1.0 - P.density_ratio[i] / reference) / dt + (1.0 - alpha) * rho0 * in.divergence[i];
       gamma_[i] = gamma;
       rhs = -gamma / dt;
     } else {

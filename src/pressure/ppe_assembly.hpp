@@ -33,6 +33,9 @@ struct PpeInputs {
   double dt;
   double alpha;
   double gravity_x, gravity_y;
+  // Per fluid particle, the density ratio it has at rest (below 1 under a free surface), the
+  // reference of the density-error share of the source; nullptr: 1 everywhere.
+  const double* density_reference = nullptr;
 };
 
 class PpeSystem {

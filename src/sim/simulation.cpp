@@ -57,6 +57,9 @@ Simulation::Simulation(const CaseConfig& config)
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
+  reference_table_step_ = kernel_.support() / double(kReferenceTableIntervals);
+  for (int k = 0; k <= kReferenceTableIntervals; ++k)
+    reference_table_.push_back(truncated_lattice_ratio(kernel_, config.dx, k * reference_table_step_));
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
@@ -189,7 +192,11 @@ StepReport Simulation::step() {
   }
   timings_.operators += seconds_since(t0);
   const std::vector<double>& laplacian = cq_scheme_ ? cq_.laplacian_coefficients() : lap_;
-  const PpeInputs in{P, list_, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
+  PpeInputs in{P, list_, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
+  if (config_.surface_density_reference) {
+    fill_density_reference();
+    in.density_reference = density_reference_.data();
+  }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
   solve_pressure(in, report);
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
@@ -230,6 +237,23 @@ StepReport Simulation::step() {
   report.wall_crossings = count_wall_crossings(P, scene_.solids, bodies);
   timings_.rest += seconds_since(t0);
   return report;
+}
+
+void Simulation::fill_density_reference() {
+  const Particles& P = particles_;
+  const std::size_t nf = P.n_fluid;
+  const std::vector<double>& distance = hydrostatic_.surface_distance();
+  density_reference_.resize(nf);
+  const double last = double(kReferenceTableIntervals);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    const double s = distance[i] / reference_table_step_;
+    // Surface particles have no source (p = 0 is imposed); a whole support below, nothing is cut.
+    if (P.free_surface[i] || s >= last) { density_reference_[i] = 1.0; continue; }
+    const std::size_t k = static_cast<std::size_t>(s);
+    const double f = s - double(k);
+    density_reference_[i] = (1.0 - f) * reference_table_[k] + f * reference_table_[k + 1];
+  }
 }
 
 void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {

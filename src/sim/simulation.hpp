@@ -137,6 +137,9 @@ class Simulation {
   void place_walls(double t);
   void fill_record(const std::vector<double>& p_previous);
   void measure_persistence(StepReport& report) const;
+  // density_reference_ from each fluid particle's distance to the free surface (see
+  // CaseConfig::surface_density_reference).
+  void fill_density_reference();
   // The pressure at r* by the configured mode; fills the report's PPE and pressure fields.
   void solve_pressure(const PpeInputs& in, StepReport& report);
 
@@ -167,7 +170,12 @@ class Simulation {
 
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
-  std::vector<double> scratch_d_, p_previous_, p_before_gnn_;
+  std::vector<double> scratch_d_, p_previous_, p_before_gnn_, density_reference_;
+  // truncated_lattice_ratio at depths k * reference_table_step_, k = 0 .. kReferenceTableIntervals
+  // (the kernel support), interpolated linearly.
+  static constexpr int kReferenceTableIntervals = 128;
+  std::vector<double> reference_table_;
+  double reference_table_step_ = 0.0;
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;
