@@ -2,8 +2,8 @@
 // paper's own sloshing settings (Sec. 3.2: alpha = 0.01, laminar viscosity) at L/dx = 50, to
 // t = 5 s, probes sampled every step, both schemes:
 //  - the noise index of the left-wall pressure at y = d/2 over t in [1, 5] s, rms(p - p_bar) /
-//    std(p_bar) with p_bar the centred 0.05 s moving average, is at most 0.1: the step-to-step
-//    scatter stays a tenth of the sloshing signal. Without shifting the free-surface particles
+//    std(p_bar) with p_bar the centred 0.05 s moving average, is at most 0.05: the step-to-step
+//    scatter stays a twentieth of the sloshing signal. Without shifting the free-surface particles
 //    it was 0.78 (conventional) and 0.50 (cq): the surface row scattered into a band several dx
 //    thick and the wall pressure grew spikes of several hundred Pa;
 //  - the high-frequency rms of the left-wall gauge, the same moving average, is at most 0.5 mm
@@ -98,12 +98,12 @@ TEST_P(PressureNoise, SloshingWallPressureIsSmoothOnThePapersSettings) {
   const NoiseResult r = run_sloshing(GetParam());
   std::printf("sloshing L/dx = 50, alpha = 0.01, laminar, %s, t in [1, 5] s: noise index %.4f, gauge hf rms %.3f mm, "
               "persistence %.4f\n", GetParam(), r.noise_index, 1e3 * r.gauge_hf_rms, r.persistence);
-  EXPECT_LT(r.noise_index, 0.1);
+  // The issue's bounds. Measured: noise index 0.017 (conventional) and 0.019 (cq), gauge hf rms
+  // 0.10 mm, persistence 0.037 and 0.046; without the surface shifting 0.78 / 0.50, 7.3 / 3.8 mm
+  // and 0.19 / 0.17, and with it but the density error against 1, persistence 0.053 / 0.093.
+  EXPECT_LT(r.noise_index, 0.05);
   EXPECT_LT(r.gauge_hf_rms, 0.5e-3);
-  // The issue asks for 0.05; this solver gives 0.053 (conventional) and 0.093 (cq), against
-  // 0.19 and 0.17 without the surface shifting. The bound sits between: it fails if the noise
-  // returns, and the shortfall is reported in the README rather than hidden by it.
-  EXPECT_LT(r.persistence, 0.12);
+  EXPECT_LT(r.persistence, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, PressureNoise, ::testing::Values("conventional", "cq"),
