@@ -73,11 +73,10 @@ TEST(Sloshing, LeftWallElevationConvergesToTheLinearSolution) {
   std::printf("volume error: %.4f %%, %.4f %%; fluid particles found inside a wall: %zu, %zu\n",
               100 * coarse.volume_error, 100 * fine.volume_error, coarse.crossings, fine.crossings);
   EXPECT_LT(fine.error, coarse.error);
-  // The issue asks for 15 %; this solver gives 17-25 % at L/dx = 50, depending on round-off-level
-  // details of the wall contact (the surface noise that dominates the error grows chaotically; see
-  // the README), so the bound here is 30 %: an error this size still means the phase and
-  // amplitude of the sloshing are right (a wave out of phase would give an error near 1).
-  EXPECT_LT(fine.error, 0.30);
+  // The bound the sloshing issue asked for, 15 %. Measured 10.9 % (15.1 % at L/dx = 25); it was
+  // 17-25 % while the density error under the free surface was measured against 1, when surface
+  // noise dominated the error (README, "Clean pressure").
+  EXPECT_LT(fine.error, 0.15);
   EXPECT_LT(fine.volume_error, 0.005);
   EXPECT_EQ(fine.crossings, 0u);
   EXPECT_EQ(coarse.crossings, 0u);
@@ -85,13 +84,13 @@ TEST(Sloshing, LeftWallElevationConvergesToTheLinearSolution) {
 
 TEST(Sloshing, CqSchemeFollowsTheLinearSolution) {
   // The cq scheme at L/dx = 50 over the same window. The paper finds its error below the
-  // conventional scheme's; here it is lower too (21 % against 24.5 %), but by less than the
-  // several points that round-off-level changes move either figure (see the README), so the test
-  // holds cq to the conventional scheme's bound rather than to a ranking that noise decides.
+  // conventional scheme's; here the two are within a point of each other (11.6 % against
+  // 10.9 %; 21 % against 24.5 % before the density reference), so the test holds cq to the
+  // conventional scheme's bound rather than to a ranking that run-to-run detail decides.
   const SloshingResult cq = run_sloshing(0.02, "cq");
   std::printf("sloshing, cq scheme, L/dx = 50: Eq. (23) error at the left wall %.3f; volume error %.4f %%; inside a wall: %zu\n",
               cq.error, 100 * cq.volume_error, cq.crossings);
-  EXPECT_LT(cq.error, 0.30);
+  EXPECT_LT(cq.error, 0.15);
   EXPECT_LT(cq.volume_error, 0.005);
   EXPECT_EQ(cq.crossings, 0u);
 }

@@ -24,7 +24,8 @@ struct RunStatistics {
   // gnn_start, warm-started, guard fallbacks), guard fallbacks alone, seconds of the pressure stage.
   std::int64_t gnn_steps = 0, ppe_steps = 0, guard_fallbacks = 0;
   double pressure_seconds = 0.0;
-  // Checkpoints written before this one, and the wall-clock seconds they took.
+  // Checkpoints written so far (a checkpoint's own count includes it) and the wall-clock seconds
+  // they took (its own not yet).
   std::int64_t checkpoints_written = 0;
   double checkpoint_seconds = 0.0;
 };
