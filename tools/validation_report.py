@@ -323,11 +323,11 @@ def main():
         sys.exit(f"error: {a.isph}: no such program (build first: scripts/build.sh)")
     cases = CASES
     if a.only:
-        names = a.only.split(",")
-        unknown = [n for n in names if n not in [c[0] for c in CASES]]
+        only = a.only.split(",")
+        unknown = [n for n in only if n not in [c[0] for c in CASES]]
         if unknown:
             sys.exit(f"error: unknown case(s) {', '.join(unknown)} (expected some of {', '.join(c[0] for c in CASES)})")
-        cases = [c for c in CASES if c[0] in names]
+        cases = [c for c in CASES if c[0] in only]
     os.makedirs(a.out, exist_ok=True)
     t_start = time.time()
     sections, table, timing = [], [], []
