@@ -75,7 +75,8 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   for (std::size_t i = 0; i < nf; ++i)
     if (particles.free_surface[i]) surface_.push_back(static_cast<std::uint32_t>(i));
   std::fill(particles.p_s.begin(), particles.p_s.end(), 0.0);
-  surface_distance_.assign(nf, 0.0);
+  // No free surface: every particle is infinitely deep (a surface particle's distance stays 0).
+  surface_distance_.assign(nf, surface_.empty() ? std::numeric_limits<double>::infinity() : 0.0);
   if (surface_.empty() || nf == 0) return;
 
   // A coarse grid over the free-surface particles, searched ring by ring from the query cell.

@@ -46,8 +46,8 @@ void compute_density_ratio(Particles& particles, const NeighbourList& list, cons
 class HydrostaticReference {
  public:
   void compute(Particles& particles, double gravity_y);
-  // Per fluid particle, the distance to its nearest free-surface particle (0 on the surface; 0
-  // everywhere when there is no free surface), from the last compute().
+  // Per fluid particle, the distance to its nearest free-surface particle (0 on the surface;
+  // infinite everywhere when there is no free surface), from the last compute().
   const std::vector<double>& surface_distance() const { return surface_distance_; }
 
  private:
