@@ -24,4 +24,17 @@ double truncated_lattice_ratio(const CubicSpline2D& kernel, double dx, double de
   return 1.0 - missing / lattice_kernel_sum(kernel, dx);
 }
 
+TruncatedLatticeTable::TruncatedLatticeTable(const CubicSpline2D& kernel, double dx, int intervals)
+    : step_(kernel.support() / double(intervals)) {
+  for (int k = 0; k <= intervals; ++k) values_.push_back(truncated_lattice_ratio(kernel, dx, k * step_));
+}
+
+double TruncatedLatticeTable::operator()(double depth) const {
+  const double s = depth / step_;
+  if (!(s < double(values_.size() - 1))) return 1.0;  // a whole support deep (or infinitely deep)
+  const std::size_t k = static_cast<std::size_t>(s);
+  const double f = s - double(k);
+  return (1.0 - f) * values_[k] + f * values_[k + 1];
+}
+
 }  // namespace isph

@@ -5,6 +5,7 @@
 //                  { 0                           q >= 2,      q = r/h, sigma = 10 / (7 pi h^2).
 // The gradient is returned as F(r) with grad_i W(r_ij) = F(r) * (r_i - r_j); F <= 0.
 #include <cmath>
+#include <vector>
 
 namespace isph {
 
@@ -44,5 +45,17 @@ double lattice_kernel_sum(const CubicSpline2D& kernel, double dx);
 // height, nothing above it), as a fraction of the full sum: the density ratio a particle at that
 // depth has at rest. 1 from the kernel support down.
 double truncated_lattice_ratio(const CubicSpline2D& kernel, double dx, double depth);
+
+// truncated_lattice_ratio tabulated at `intervals` + 1 depths over the kernel support and
+// interpolated linearly; 1 from the support down.
+class TruncatedLatticeTable {
+ public:
+  TruncatedLatticeTable(const CubicSpline2D& kernel, double dx, int intervals = 128);
+  double operator()(double depth) const;
+
+ private:
+  double step_;
+  std::vector<double> values_;
+};
 
 }  // namespace isph

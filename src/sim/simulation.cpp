@@ -48,6 +48,7 @@ Simulation::Simulation(const CaseConfig& config)
       gravity_y_(-config.gravity),
       lattice_sum_(lattice_kernel_sum(kernel_, config.dx)),
       skin_(0.5 * config.dx),
+      rest_density_(kernel_, config.dx),
       search_(scene_.grid(), kernel_.support() + skin_),
       ops_(kernel_.h()),
       cq_(kernel_.h()),
@@ -57,9 +58,6 @@ Simulation::Simulation(const CaseConfig& config)
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
-  reference_table_step_ = kernel_.support() / double(kReferenceTableIntervals);
-  for (int k = 0; k <= kReferenceTableIntervals; ++k)
-    reference_table_.push_back(truncated_lattice_ratio(kernel_, config.dx, k * reference_table_step_));
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
@@ -244,16 +242,9 @@ void Simulation::fill_density_reference() {
   const std::size_t nf = P.n_fluid;
   const std::vector<double>& distance = hydrostatic_.surface_distance();
   density_reference_.resize(nf);
-  const double last = double(kReferenceTableIntervals);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nf; ++i) {
-    const double s = distance[i] / reference_table_step_;
-    // Surface particles have no source (p = 0 is imposed); a whole support below, nothing is cut.
-    if (P.free_surface[i] || s >= last) { density_reference_[i] = 1.0; continue; }
-    const std::size_t k = static_cast<std::size_t>(s);
-    const double f = s - double(k);
-    density_reference_[i] = (1.0 - f) * reference_table_[k] + f * reference_table_[k + 1];
-  }
+  for (std::size_t i = 0; i < nf; ++i)  // surface particles have no source: p = 0 is imposed
+    density_reference_[i] = P.free_surface[i] ? 1.0 : rest_density_(distance[i]);
 }
 
 void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {

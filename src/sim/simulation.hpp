@@ -149,6 +149,7 @@ class Simulation {
   Scene scene_;
   CubicSpline2D kernel_;
   double dt_, gravity_y_, lattice_sum_, skin_;
+  TruncatedLatticeTable rest_density_;  // the density ratio at rest against the depth below the surface
   NeighbourSearch search_;
   NeighbourList list_;
   PairGeometry pairs_;
@@ -171,11 +172,6 @@ class Simulation {
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
   std::vector<double> scratch_d_, p_previous_, p_before_gnn_, density_reference_;
-  // truncated_lattice_ratio at depths k * reference_table_step_, k = 0 .. kReferenceTableIntervals
-  // (the kernel support), interpolated linearly.
-  static constexpr int kReferenceTableIntervals = 128;
-  std::vector<double> reference_table_;
-  double reference_table_step_ = 0.0;
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;
