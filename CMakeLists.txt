@@ -23,6 +23,11 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_library(OPENBLAS_LIBRARY NAMES openblas REQUIRED)
 find_path(CBLAS_INCLUDE_DIR NAMES cblas.h PATH_SUFFIXES x86_64-linux-gnu REQUIRED)
 find_package(Torch REQUIRED)
+# hypre's BoomerAMG for [solver] linear_solver = "amg". Debian builds hypre on MPI: a run is one
+# rank, and MPI starts only when a case asks for AMG.
+find_package(MPI REQUIRED COMPONENTS C)
+find_path(HYPRE_INCLUDE_DIR NAMES HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY NAMES HYPRE REQUIRED)
 
 add_library(isph_core STATIC
   src/core/kernel.cpp
@@ -38,6 +43,7 @@ add_library(isph_core STATIC
   src/pressure/sparse_matrix.cpp
   src/pressure/krylov.cpp
   src/pressure/ppe_assembly.cpp
+  src/pressure/amg_preconditioner.cpp
   src/pressure/ppe_solver.cpp
   src/pressure/gnn/gnn_model.cpp
   src/pressure/gnn/gnn_graph.cpp
@@ -68,10 +74,14 @@ add_library(isph_core STATIC
   src/analysis/solitary_wave.cpp
 )
 target_include_directories(isph_core PUBLIC src ${HDF5_INCLUDE_DIRS} ${CBLAS_INCLUDE_DIR})
+target_include_directories(isph_core SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+set_source_files_properties(src/pressure/amg_preconditioner.cpp PROPERTIES
+  COMPILE_DEFINITIONS "OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")
 target_compile_definitions(isph_core PUBLIC ISPH_VERSION="${PROJECT_VERSION}")
 target_compile_options(isph_core PRIVATE -Wall -Wextra)
 target_link_libraries(isph_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus
-  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ${OPENBLAS_LIBRARY})
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} ${OPENBLAS_LIBRARY}
+  ${HYPRE_LIBRARY} MPI::MPI_C)
 
 # The only code that includes libtorch (slow to compile): the trainer.
 add_library(isph_learn STATIC

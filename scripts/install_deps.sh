@@ -6,7 +6,7 @@ packages=(
   build-essential cmake
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  libhdf5-dev libopenblas-dev libopenblas0-pthread libtorch-dev
+  libhdf5-dev libopenblas-dev libopenblas0-pthread libtorch-dev libhypre-dev
   python3 python3-numpy python3-matplotlib python3-h5py python3-torch
 )
 missing=()

@@ -5,7 +5,9 @@
 #     60 % of its steps, before its first checkpoint: the resume starts from the beginning;
 #  2. with the wall-clock interval shortened so that checkpoints are written, at steps that differ
 #     from run to run: the resume continues from the last one;
-#  3. with checkpoints every time.checkpoint_interval of simulated time.
+#  3. with checkpoints every time.checkpoint_interval of simulated time;
+#  4. with the AMG linear solver, whose hierarchy is kept over several steps: its checkpoints wait
+#     for a rebuild, so that the resume matches too.
 # And --resume of a finished run says so, exits 0 and leaves its outputs as they were.
 set -eu
 isph=$1; cases=$2
@@ -28,6 +30,8 @@ t0=$(now)
 "$isph" run "${base[@]}" --out "$work/full"
 kill_after=$(calc "0.6 * ($(now) - $t0)")
 
+reference="$work/full"  # the uninterrupted run the resumed ones must match
+
 # kill_and_resume NAME NEEDS_CHECKPOINT ARGS...: runs, kills it with SIGKILL at 60 % of the full
 # run's time (later, if a checkpoint is needed and none is there yet), resumes, compares.
 kill_and_resume() {
@@ -49,7 +53,7 @@ kill_and_resume() {
   if [ "$needs" = yes ]; then
     grep -q "resuming" "$work/$name.log" || { echo "$name: did not resume from a checkpoint"; exit 1; }
   fi
-  same_outputs "$work/full" "$out"
+  same_outputs "$reference" "$out"
   echo "$name: resumed run identical to the uninterrupted one"
 }
 
@@ -60,6 +64,13 @@ grep -q "no checkpoint yet" "$work/default.log" || { echo "default: expected a r
 kill_and_resume wall_clock yes "${base[@]}" --set time.checkpoint_wall_interval=0.2
 # 3. Checkpoints by simulated time.
 kill_and_resume simulated_time yes "${base[@]}" --set time.checkpoint_interval=0.02
+# 4. AMG, checkpoints by simulated time at steps that fall between two rebuilds of its hierarchy
+#    (every 7 solves; 0.0115 s is 23 steps).
+amg=(--set 'solver.linear_solver="amg"' --set solver.amg_setup_interval=7)
+"$isph" run "${base[@]}" "${amg[@]}" --out "$work/full_amg"
+reference="$work/full_amg"
+kill_and_resume amg yes "${base[@]}" "${amg[@]}" --set time.checkpoint_interval=0.0115
+reference="$work/full"
 
 # A finished run: --resume says so, exits 0, and touches nothing.
 before=$(cd "$work/full" && find . -type f -exec sha256sum {} + | sort)

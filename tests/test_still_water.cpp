@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "physics_helpers.hpp"
@@ -95,4 +96,38 @@ TEST(PressureStepRecord, HoldsTheSolveInputsAndResult) {
     EXPECT_NEAR(r.p[i], r.p_s[i], 0.5 * rho_g * s.dx + 0.03 * r.p_s[i] + 1.0) << i;
     EXPECT_NEAR(r.p_previous[i], r.p[i], 0.02 * rho_g * s.d) << i;  // at rest: a step changes little
   }
+}
+
+TEST(StillWaterAmg, SolvesToToleranceAndMatchesIlu0) {
+  // The AMG-preconditioned solve meets the tolerance at every step and gives the ILU(0) run's
+  // pressure. Both stop at a relative residual of 1e-6, so their solutions differ by at most about
+  // kappa * 1e-6 of the pressure scale, kappa the condition number of the PPE matrix: about
+  // (2 n / pi)^2 for a Laplacian n = d/dx = 20 rows deep, so about 2e-4 of rho g d. The bound is
+  // 1e-3 rho g d on every particle after 0.2 s (200 steps), which also covers the trajectories
+  // drifting apart by as much over the steps.
+  StillWater s;
+  s.config.end = 0.2;
+  isph::CaseConfig amg_config = s.config;
+  amg_config.linear_solver = "amg";
+  isph::Simulation ilu(s.config), amg(amg_config);
+  const int steps = static_cast<int>(std::lround(0.2 / ilu.dt()));
+  int amg_iterations = 0;
+  for (int k = 0; k < steps; ++k) {
+    ASSERT_TRUE(ilu.step().ppe_converged) << "step " << k;
+    const isph::StepReport r = amg.step();
+    ASSERT_TRUE(r.ppe_converged) << "step " << k;
+    EXPECT_LE(r.ppe_residual, s.config.tolerance);
+    amg_iterations += r.ppe_iterations;
+  }
+  const double rho_g_d = 1000.0 * 9.81 * s.d;
+  const isph::Particles& a = amg.particles();
+  const isph::Particles& b = ilu.particles();
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a.p[i] - b.p[i]));
+  std::printf("AMG against ILU(0), still water after 0.2 s: largest pressure difference %.3g of rho g d; "
+              "%.2f AMG iterations a step\n", worst / rho_g_d, double(amg_iterations) / steps);
+  EXPECT_LT(worst, 1e-3 * rho_g_d);
+  // Multigrid: a few iterations a step where ILU(0) needs tens.
+  EXPECT_LE(double(amg_iterations) / steps, 6.0);
 }

@@ -96,6 +96,7 @@ class Run {
   int loop() {
     const auto t0 = std::chrono::steady_clock::now();
     auto last_checkpoint = t0;
+    bool checkpoint_pending = false;
     const std::int64_t first = sim_.step_index();
     Progress progress(total_steps_ * dt_, total_steps_, first, opt_.quiet);
     bool warned_cfl = false, warned_ppe = false;
@@ -138,10 +139,13 @@ class Run {
       const bool last = step == total_steps_;
       observe(report, last || step % sample_every_ == 0, last || (frame_every_ > 0 && step % frame_every_ == 0));
       // A checkpoint changes nothing in the run (see Simulation::restore), so one taken by the
-      // wall clock, at a step that differs from run to run, leaves the outputs as they were.
-      const bool due = (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) ||
-                       (checkpoint_wall_seconds_ > 0.0 && seconds_since(last_checkpoint) >= checkpoint_wall_seconds_);
-      if (due && !last) {
+      // wall clock, at a step that differs from run to run, leaves the outputs as they were. One
+      // that falls while the AMG preconditioner reuses a hierarchy waits for its next rebuild
+      // (at most amg_setup_interval steps), so that the resume matches to the last bit.
+      checkpoint_pending = checkpoint_pending || (checkpoint_every_ > 0 && step % checkpoint_every_ == 0) ||
+                           (checkpoint_wall_seconds_ > 0.0 && seconds_since(last_checkpoint) >= checkpoint_wall_seconds_);
+      if (checkpoint_pending && !last && sim_.checkpoint_resumes_exactly()) {
+        checkpoint_pending = false;
         elapsed_ = stats_.wall_seconds + seconds_since(t0);
         checkpoint();
         last_checkpoint = std::chrono::steady_clock::now();
@@ -300,7 +304,7 @@ class Run {
     const nlohmann::ordered_json analysis = analyse_run(config_, out_, piston ? piston->duration() : 0.0);
     for (auto it = analysis.begin(); it != analysis.end(); ++it) j[it.key()] = it.value();
     j["seconds_this_session"] = {{"neighbours", t.neighbours}, {"operators", t.operators},
-                                 {"ppe_assembly", t.assembly}, {"ppe_solve", t.solve}, {"gnn", t.gnn}, {"rest", t.rest}};
+                                 {"ppe_assembly", t.assembly}, {"ppe_solve", t.solve}, {"gnn", t.gnn}, {"gnn_residuals", t.residuals}, {"rest", t.rest}};
     write_atomically(out_ / "summary.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   }
 

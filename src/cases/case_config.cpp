@@ -16,6 +16,7 @@
 #include "cases/case_schema.hpp"
 #include "cases/scene_builder.hpp"
 #include "geometry/solids.hpp"
+#include "pressure/ppe_solver.hpp"
 
 namespace isph {
 namespace {
@@ -121,6 +122,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.guard_residual", c.guard_residual);
   get(r, root, "solver.correction_iterations", c.correction_iterations);
   get(r, root, "solver.linear_solver", c.linear_solver);
+  get(r, root, "solver.amg_setup_interval", c.amg_setup_interval);
   get(r, root, "solver.tolerance", c.tolerance);
   get(r, root, "solver.max_iterations", c.max_iterations);
   get(r, root, "solver.alpha", c.alpha);
@@ -187,9 +189,14 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   else if (c.correction_iterations_used() > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
     r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"),
            fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
-  if (c.linear_solver != "bicgstab_ilu0" && c.linear_solver != "bicgstab_jacobi")
+  try {
+    parse_linear_solver(c.linear_solver);
+  } catch (const std::invalid_argument&) {
     r.fail("solver.linear_solver", r.where(root, "solver.linear_solver"),
-           fmt::format("unknown linear solver '{}' (expected \"bicgstab_ilu0\" or \"bicgstab_jacobi\")", c.linear_solver));
+           fmt::format("unknown linear solver '{}' (expected {})", c.linear_solver, linear_solver_names()));
+  }
+  if (c.amg_setup_interval < 1)
+    r.fail("solver.amg_setup_interval", r.where(root, "solver.amg_setup_interval"), "must be at least 1");
   if (!(c.tolerance > 0.0 && c.tolerance < 1.0)) r.fail("solver.tolerance", r.where(root, "solver.tolerance"), "must lie in (0, 1)");
   if (c.max_iterations <= 0) r.fail("solver.max_iterations", r.where(root, "solver.max_iterations"), "must be positive");
   if (!(c.alpha >= 0.0 && c.alpha <= 1.0)) r.fail("solver.alpha", r.where(root, "solver.alpha"), "must lie in [0, 1]");

@@ -103,7 +103,8 @@ struct CaseConfig {
   // at it (0: the prediction as it is, the paper's method); ppe_truncated: its iterations.
   // < 0: the mode's default (correction_iterations_used()).
   int correction_iterations = -1;
-  std::string linear_solver = "bicgstab_ilu0";
+  std::string linear_solver = "bicgstab_ilu0";  // or "bicgstab_jacobi", "amg"
+  int amg_setup_interval = 10;  // amg: PPE solves between two builds of the multigrid hierarchy
   double tolerance = 1e-6;
   int max_iterations = 2000;
   double alpha = 0.01;

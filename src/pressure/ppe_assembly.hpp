@@ -50,6 +50,7 @@ class PpeSystem {
   // Row of particle i, or no_row where the pressure is prescribed zero.
   std::uint32_t row_of(std::size_t i) const { return row_of_[i]; }
   std::uint32_t particle_of(std::size_t row) const { return particle_of_[row]; }
+  const std::vector<std::uint32_t>& particle_map() const { return particle_of_; }  // by row
   // Source term gamma on fluid particles (0 on free-surface particles), Eq. (9).
   const std::vector<double>& gamma() const { return gamma_; }
   // Fluid particles whose pressure no Dirichlet condition reached (set to zero, see above).

@@ -6,23 +6,46 @@
 #include <stdexcept>
 
 #include "core/stopwatch.hpp"
+#include "pressure/amg_preconditioner.hpp"
 
 namespace isph {
+
+const char* linear_solver_names() { return "\"bicgstab_ilu0\", \"bicgstab_jacobi\" or \"amg\""; }
 
 LinearSolverKind parse_linear_solver(const std::string& name) {
   if (name == "bicgstab_jacobi") return LinearSolverKind::bicgstab_jacobi;
   if (name == "bicgstab_ilu0") return LinearSolverKind::bicgstab_ilu0;
-  throw std::invalid_argument("unknown linear solver '" + name + "' (expected \"bicgstab_ilu0\" or \"bicgstab_jacobi\")");
+  if (name == "amg") return LinearSolverKind::amg;
+  throw std::invalid_argument("unknown linear solver '" + name + "' (expected " + linear_solver_names() + ")");
 }
 
 std::string to_string(LinearSolverKind kind) {
-  return kind == LinearSolverKind::bicgstab_jacobi ? "bicgstab_jacobi" : "bicgstab_ilu0";
+  switch (kind) {
+    case LinearSolverKind::bicgstab_jacobi: return "bicgstab_jacobi";
+    case LinearSolverKind::bicgstab_ilu0: return "bicgstab_ilu0";
+    case LinearSolverKind::amg: return "amg";
+  }
+  return "?";
 }
 
 PpeSolver::PpeSolver(PpeSolverParameters params) : params_(params) {
-  if (params.kind == LinearSolverKind::bicgstab_jacobi) preconditioner_ = std::make_unique<JacobiPreconditioner>();
-  else preconditioner_ = std::make_unique<Ilu0Preconditioner>();
+  switch (params.kind) {
+    case LinearSolverKind::bicgstab_jacobi: preconditioner_ = std::make_unique<JacobiPreconditioner>(); break;
+    case LinearSolverKind::bicgstab_ilu0: preconditioner_ = std::make_unique<Ilu0Preconditioner>(); break;
+    case LinearSolverKind::amg: {
+      auto amg = std::make_unique<AmgPreconditioner>(AmgParameters{params.amg_setup_interval});
+      amg_ = amg.get();
+      preconditioner_ = std::move(amg);
+      break;
+    }
+  }
 }
+
+void PpeSolver::particles_renumbered() {
+  if (amg_) amg_->invalidate();
+}
+
+bool PpeSolver::next_solve_is_fresh() const { return !amg_ || amg_->rebuilds_next(); }
 
 void PpeSolver::clamp_fluid_tension(const Particles& particles) {
   const std::size_t rows = system_.unknowns(), nf = particles.n_fluid;
@@ -69,6 +92,7 @@ PpeSolveReport PpeSolver::solve_assembled(Particles& particles, int max_iteratio
   PpeSolveReport report;
   const auto t0 = std::chrono::steady_clock::now();
   gather(particles);
+  if (amg_) amg_->set_row_space(&system_.particle_map(), particles.size());
   preconditioner_->setup(system_.matrix());
   report.stats = krylov_.solve(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(),
                                params_.tolerance, max_iterations < 0 ? params_.max_iterations : max_iterations);

@@ -10,8 +10,13 @@
 
 namespace isph {
 
-enum class LinearSolverKind { bicgstab_jacobi, bicgstab_ilu0 };
+class AmgPreconditioner;
 
+// BiCGSTAB preconditioned by Jacobi (the paper's solver), by ILU(0), or by one V-cycle of
+// algebraic multigrid (amg_preconditioner.hpp).
+enum class LinearSolverKind { bicgstab_jacobi, bicgstab_ilu0, amg };
+
+const char* linear_solver_names();  // the names parse_linear_solver takes, for messages
 LinearSolverKind parse_linear_solver(const std::string& name);  // throws std::invalid_argument
 std::string to_string(LinearSolverKind kind);
 
@@ -19,6 +24,7 @@ struct PpeSolverParameters {
   LinearSolverKind kind = LinearSolverKind::bicgstab_ilu0;
   double tolerance = 1e-6;
   int max_iterations = 2000;
+  int amg_setup_interval = 10;  // amg: solves between two builds of the multigrid hierarchy
   // Negative fluid pressures set to zero after the solve ([solver] clamp_negative_pressure), and
   // the wall pressures extrapolated again by Eq. (20) from the clamped fluid: water in a
   // free-surface flow sustains no tension, and without the clamp the tension under thin dam-break
@@ -54,6 +60,13 @@ class PpeSolver {
   // (one sparse product). 0 where b = 0.
   double relative_residual(const Particles& particles);
 
+  // The particles were renumbered (the fluid reordered for memory locality): a preconditioner
+  // kept from earlier steps (AMG's hierarchy) is built anew at the next solve.
+  void particles_renumbered();
+  // Whether the next solve starts afresh, with nothing kept from earlier solves but the initial
+  // guess (false while AMG reuses a hierarchy): a checkpoint taken then resumes bit for bit.
+  bool next_solve_is_fresh() const;
+
   const PpeSystem& system() const { return system_; }
   const PpeSolverParameters& parameters() const { return params_; }
 
@@ -66,6 +79,7 @@ class PpeSolver {
   PpeSolverParameters params_;
   PpeSystem system_;
   std::unique_ptr<Preconditioner> preconditioner_;
+  AmgPreconditioner* amg_ = nullptr;  // preconditioner_ when it is the AMG one
   BiCgStab krylov_;
   std::vector<double> x_, r_;
 };

@@ -17,6 +17,7 @@ PpeSolverParameters ppe_parameters(const CaseConfig& c) {
   p.kind = parse_linear_solver(c.linear_solver);
   p.tolerance = c.tolerance;
   p.max_iterations = c.max_iterations;
+  p.amg_setup_interval = c.amg_setup_interval;
   p.clamp_negative = c.clamp_negative_pressure;
   return p;
 }
@@ -95,6 +96,7 @@ void Simulation::ensure_neighbours(bool allow_reorder) {
   if (allow_reorder && clock_.step - clock_.last_reorder_step >= reorder_interval) {
     search_.fluid_cell_order(particles_.n_fluid, order_);
     particles_.permute_fluid(order_, scratch_d_, scratch_i_, scratch_u8_);
+    ppe_.particles_renumbered();
     clock_.last_reorder_step = clock_.step;
     search_.bin(particles_);
   }
@@ -270,6 +272,8 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     auto t0 = clock_type::now();
     // The previous step's pressure in this step's system: the yardstick of a prediction.
     report.previous_residual = ppe_.relative_residual(P);
+    timings_.residuals += seconds_since(t0);
+    t0 = clock_type::now();
     if (gnn_) {
       gnn_->predict(P, us_.data(), vs_.data(), ppe_.system().gamma());
       ppe_.complete_from_fluid(P);
@@ -284,7 +288,7 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     }
     t0 = clock_type::now();
     report.gnn_residual = ppe_.relative_residual(P);
-    timings_.gnn += seconds_since(t0);
+    timings_.residuals += seconds_since(t0);
     report.pressure_source = config_.pressure == PressureMode::ppe_truncated ? PressureSource::ppe_truncated : PressureSource::gnn;
     // A solve from the prediction that breaks down (BiCGSTAB can, from a poor guess) or stops
     // short is repeated from the previous step's pressure, the PPE's own initial guess.

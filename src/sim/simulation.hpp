@@ -34,10 +34,13 @@
 namespace isph {
 
 struct StepTimings {
-  double neighbours = 0, operators = 0, assembly = 0, solve = 0, gnn = 0, rest = 0;
-  double total() const { return neighbours + operators + assembly + solve + gnn + rest; }
-  // The pressure stage: the PPE's assembly and solve, or the network's graph, forward pass and guard.
-  double pressure() const { return assembly + solve + gnn; }
+  // gnn: the network's prediction (graph, inputs, forward pass, wall pressures from it);
+  // residuals: the PPE residuals of the previous and the predicted pressure that the GNN modes
+  // measure (the hybrid's guard; diagnostics otherwise).
+  double neighbours = 0, operators = 0, assembly = 0, solve = 0, gnn = 0, residuals = 0, rest = 0;
+  double total() const { return neighbours + operators + assembly + solve + gnn + residuals + rest; }
+  // The pressure stage: the PPE's assembly and solve, or the network's prediction and residuals.
+  double pressure() const { return assembly + solve + gnn + residuals; }
 };
 
 // Where a step's pressure came from.
@@ -129,6 +132,9 @@ class Simulation {
   // Puts the state back; the neighbour lists are rebuilt from `built` when it matches the
   // particles (and from the current positions otherwise).
   void restore(const Particles& particles, const SimulationClock& clock, const NeighbourBuildPositions& built);
+  // Whether a checkpoint taken now resumes bit for bit: not while the PPE's AMG preconditioner
+  // reuses a hierarchy built from an earlier step's matrix (a resume starts without it).
+  bool checkpoint_resumes_exactly() const { return ppe_.next_solve_is_fresh(); }
 
  private:
   void ensure_neighbours(bool allow_reorder);

@@ -1,0 +1,222 @@
+#include "pressure/amg_preconditioner.hpp"
+
+#include <HYPRE.h>
+#include <HYPRE_IJ_mv.h>
+#include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "core/stopwatch.hpp"
+
+namespace isph {
+
+namespace {
+// Debian's hypre is built on MPI: one process is one rank of MPI_COMM_WORLD. MPI is started the
+// first time a hierarchy is needed (so runs without AMG never start it) and finalised at exit.
+void ensure_mpi() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    int started = 0;
+    MPI_Initialized(&started);
+    if (!started) {
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      std::atexit([] {
+        int finalised = 0;
+        MPI_Finalized(&finalised);
+        if (!finalised) MPI_Finalize();
+      });
+    }
+    HYPRE_Init();
+  });
+}
+
+void check(HYPRE_Int code, const char* what) {
+  if (code != 0) {
+    HYPRE_ClearAllErrors();
+    throw std::runtime_error(std::string("hypre: ") + what + " failed");
+  }
+}
+}  // namespace
+
+struct AmgPreconditioner::Hypre {
+  hypre_ParCSRMatrix* matrix = nullptr;
+  HYPRE_IJVector ij_b = nullptr, ij_x = nullptr;
+  HYPRE_ParVector b = nullptr, x = nullptr;
+  HYPRE_Solver amg = nullptr;
+  std::vector<HYPRE_Int> diag_i, diag_j;
+  std::vector<double> diag_data;
+
+  ~Hypre() {
+    destroy_solver();
+    destroy_matrix();
+    destroy_vectors();
+  }
+  void destroy_solver() {
+    if (amg) HYPRE_BoomerAMGDestroy(amg);
+    amg = nullptr;
+  }
+  void destroy_matrix() {
+    if (matrix) {
+      // The shell only: its diagonal block's arrays are diag_i, diag_j and diag_data (hypre frees
+      // a CSR matrix's row pointers even where it does not own the data).
+      hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(matrix);
+      hypre_CSRMatrixI(d) = nullptr;
+      hypre_CSRMatrixJ(d) = nullptr;
+      hypre_CSRMatrixData(d) = nullptr;
+      hypre_ParCSRMatrixDestroy(matrix);
+    }
+    matrix = nullptr;
+  }
+  void destroy_vectors() {
+    if (ij_b) HYPRE_IJVectorDestroy(ij_b);
+    if (ij_x) HYPRE_IJVectorDestroy(ij_x);
+    ij_b = ij_x = nullptr;
+    b = x = nullptr;
+  }
+
+  void make_vectors(std::size_t n) {
+    destroy_vectors();
+    const HYPRE_BigInt last = HYPRE_BigInt(n) - 1;
+    for (HYPRE_IJVector* v : {&ij_b, &ij_x}) {
+      check(HYPRE_IJVectorCreate(MPI_COMM_WORLD, 0, last, v), "IJVectorCreate");
+      check(HYPRE_IJVectorSetObjectType(*v, HYPRE_PARCSR), "IJVectorSetObjectType");
+      check(HYPRE_IJVectorInitialize(*v), "IJVectorInitialize");
+      check(HYPRE_IJVectorAssemble(*v), "IJVectorAssemble");
+    }
+    void* object = nullptr;
+    check(HYPRE_IJVectorGetObject(ij_b, &object), "IJVectorGetObject");
+    b = static_cast<HYPRE_ParVector>(object);
+    check(HYPRE_IJVectorGetObject(ij_x, &object), "IJVectorGetObject");
+    x = static_cast<HYPRE_ParVector>(object);
+  }
+
+  // The matrix in the space of `space` rows: row r of `a` becomes row map[r] (the identity map
+  // where map is null; map is increasing), and the rows no row of `a` reaches are identity rows.
+  // hypre's matrix is a shell over buffers kept here, so that no step allocates (and first-touches)
+  // a new matrix once the buffers have grown; hypre's diagonal block has each row's diagonal entry
+  // first.
+  void copy_matrix(const CsrMatrix& a, const std::vector<std::uint32_t>* map, std::size_t space) {
+    destroy_matrix();
+    const std::size_t n = a.rows;
+    const std::size_t nnz = a.nnz() + (space - n);
+    diag_i.resize(space + 1);
+    diag_j.resize(nnz);
+    diag_data.resize(nnz);
+    std::size_t k = 0, p = 0;
+    auto identity_rows_until = [&](std::size_t until) {
+      for (; p < until; ++p) {
+        diag_i[p] = HYPRE_Int(k);
+        diag_j[k] = HYPRE_Int(p);
+        diag_data[k++] = 1.0;
+      }
+    };
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::size_t target = map ? (*map)[r] : r;
+      identity_rows_until(target);
+      diag_i[p++] = HYPRE_Int(k);
+      diag_j[k] = HYPRE_Int(target);
+      diag_data[k++] = a.val[a.diag[r]];
+      for (std::uint32_t e = a.row_start[r]; e < a.row_start[r + 1]; ++e) {
+        if (e == a.diag[r]) continue;
+        diag_j[k] = HYPRE_Int(map ? (*map)[a.col[e]] : a.col[e]);
+        diag_data[k++] = a.val[e];
+      }
+    }
+    identity_rows_until(space);
+    diag_i[space] = HYPRE_Int(k);
+    HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(space)};
+    matrix = hypre_ParCSRMatrixCreate(MPI_COMM_WORLD, HYPRE_BigInt(space), HYPRE_BigInt(space), starts, starts, 0,
+                                      HYPRE_Int(nnz), 0);
+    hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(matrix);
+    hypre_CSRMatrixI(d) = diag_i.data();
+    hypre_CSRMatrixJ(d) = diag_j.data();
+    hypre_CSRMatrixData(d) = diag_data.data();
+    hypre_CSRMatrixOwnsData(d) = 0;
+    hypre_CSRMatrixInitialize(hypre_ParCSRMatrixOffd(matrix));
+    hypre_ParCSRMatrixSetNumNonzeros(matrix);
+    hypre_MatvecCommPkgCreate(matrix);
+  }
+
+  void build_hierarchy() {
+    destroy_solver();
+    check(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
+    HYPRE_BoomerAMGSetPrintLevel(amg, 0);
+    HYPRE_BoomerAMGSetMaxIter(amg, 1);  // one V-cycle per application
+    HYPRE_BoomerAMGSetTol(amg, 0.0);
+    // Chosen on the flume at 100k particles and the Lobovsky dam break at H/dx = 60 (README,
+    // "Linear solvers"): against symmetric Gauss-Seidel and standard coarsening, one forward
+    // sweep and aggressive coarsening on the first level cost a few more iterations and less
+    // time (dam break: 6.1 iterations and 7.0 ms a solve against 4.7 and 10.6 ms).
+    HYPRE_BoomerAMGSetCoarsenType(amg, 10);        // HMIS
+    HYPRE_BoomerAMGSetAggNumLevels(amg, 1);        // aggressive coarsening on the first level
+    HYPRE_BoomerAMGSetInterpType(amg, 6);          // extended+i
+    HYPRE_BoomerAMGSetPMaxElmts(amg, 4);           // interpolation truncated to 4 entries a row
+    HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);  // the usual value in 2D
+    HYPRE_BoomerAMGSetRelaxType(amg, 3);           // hybrid Gauss-Seidel, one forward sweep
+    HYPRE_BoomerAMGSetNumSweeps(amg, 1);
+    check(HYPRE_BoomerAMGSetup(amg, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix), b, x), "BoomerAMGSetup");
+  }
+};
+
+AmgPreconditioner::AmgPreconditioner(AmgParameters params) : params_(params), hypre_(std::make_unique<Hypre>()) {
+  if (params_.setup_interval < 1) throw std::invalid_argument("AMG setup interval must be at least 1");
+}
+
+AmgPreconditioner::~AmgPreconditioner() = default;
+
+void AmgPreconditioner::set_row_space(const std::vector<std::uint32_t>* particle_of, std::size_t space) {
+  particle_of_ = particle_of;
+  if (space != space_) solves_since_setup_ = params_.setup_interval;  // a new space: a new hierarchy
+  space_ = space;
+}
+
+void AmgPreconditioner::setup(const CsrMatrix& a) {
+  ensure_mpi();
+  Hypre& h = *hypre_;
+  if (!particle_of_) space_ = a.rows;
+  const bool resized = !h.b || space_ != std::size_t(hypre_ParVectorGlobalSize(reinterpret_cast<hypre_ParVector*>(h.b)));
+  if (resized) h.make_vectors(space_);
+  h.copy_matrix(a, particle_of_, space_);  // the fine level always smooths with this step's matrix
+  rows_ = a.rows;
+  const bool rebuild = resized || !h.amg || solves_since_setup_ >= params_.setup_interval;
+  if (rebuild) {
+    const auto t0 = std::chrono::steady_clock::now();
+    h.build_hierarchy();
+    setup_seconds_ += seconds_since(t0);
+    ++setups_;
+    solves_since_setup_ = 0;
+  }
+  ++solves_since_setup_;
+}
+
+void AmgPreconditioner::apply(const double* r, double* z) const {
+  Hypre& h = *hypre_;
+  double* b = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.b)));
+  double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.x)));
+  std::memset(b, 0, space_ * sizeof(double));
+  std::memset(x, 0, space_ * sizeof(double));
+  if (particle_of_) {
+    const std::uint32_t* map = particle_of_->data();
+    for (std::size_t i = 0; i < rows_; ++i) b[map[i]] = r[i];
+  } else {
+    std::memcpy(b, r, rows_ * sizeof(double));
+  }
+  HYPRE_BoomerAMGSolve(h.amg, reinterpret_cast<HYPRE_ParCSRMatrix>(h.matrix), h.b, h.x);
+  HYPRE_ClearAllErrors();  // "not converged" within one cycle is the intended use, not an error
+  if (particle_of_) {
+    const std::uint32_t* map = particle_of_->data();
+    for (std::size_t i = 0; i < rows_; ++i) z[i] = x[map[i]];
+  } else {
+    std::memcpy(z, x, rows_ * sizeof(double));
+  }
+}
+
+}  // namespace isph

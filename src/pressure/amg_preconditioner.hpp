@@ -1,0 +1,59 @@
+#pragma once
+// Algebraic multigrid preconditioner: one V-cycle of hypre's BoomerAMG (Debian's libhypre-dev)
+// per application, inside the project's BiCGSTAB (the PPE matrix is not symmetric: wall rows and
+// the cq operators). The multigrid hierarchy costs several V-cycles to build, so it can be kept
+// for a number of steps: a hierarchy built from an earlier step's matrix of the same size is still
+// a valid preconditioner of this step's matrix (BiCGSTAB iterates on the current matrix; an older
+// hierarchy only costs iterations). The PPE's unknowns change from step to step (free-surface
+// particles leave and join the system), so the hierarchy is built in a fixed space, one row per
+// particle: rows of the particles outside the system are identity rows, which decouple. A change of
+// that space (particles added or renumbered) forces a new hierarchy.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "pressure/krylov.hpp"
+
+namespace isph {
+
+struct AmgParameters {
+  // Solves between two builds of the hierarchy (1: a new hierarchy every solve).
+  int setup_interval = 10;
+};
+
+class AmgPreconditioner final : public Preconditioner {
+ public:
+  explicit AmgPreconditioner(AmgParameters params = {});
+  ~AmgPreconditioner() override;
+  AmgPreconditioner(const AmgPreconditioner&) = delete;
+  AmgPreconditioner& operator=(const AmgPreconditioner&) = delete;
+
+  // The map from the matrix's rows to the rows of the fixed space (row r is particle
+  // particle_of[r] of `space`); kept by reference until the next call. Without it the space is
+  // the matrix's own rows.
+  void set_row_space(const std::vector<std::uint32_t>* particle_of, std::size_t space);
+
+  void setup(const CsrMatrix& a) override;
+  // The particles were renumbered: the next setup builds a new hierarchy.
+  void invalidate() { solves_since_setup_ = params_.setup_interval; }
+  // The next setup builds a new hierarchy: nothing of the earlier solves carries over to it.
+  bool rebuilds_next() const { return setups_ == 0 || solves_since_setup_ >= params_.setup_interval; }
+  void apply(const double* r, double* z) const override;
+
+  int setups() const { return setups_; }            // hierarchies built so far
+  double setup_seconds() const { return setup_seconds_; }  // time spent building them
+
+ private:
+  struct Hypre;  // hypre's handles, kept out of this header
+  AmgParameters params_;
+  std::unique_ptr<Hypre> hypre_;
+  const std::vector<std::uint32_t>* particle_of_ = nullptr;
+  std::size_t space_ = 0;   // rows of the space the hierarchy works in
+  std::size_t rows_ = 0;    // rows of the matrix of the last setup
+  int solves_since_setup_ = 0;
+  int setups_ = 0;
+  double setup_seconds_ = 0.0;
+};
+
+}  // namespace isph
