@@ -9,9 +9,10 @@ pressure time per step against N, and the speed-up (PPE solve time per step over
 prediction time per step) against N, with the whole step's speed-up beside it.
 
   /usr/bin/python3 tools/scaling_report.py [--out DIR] [--sizes 25k,100k,...] [--pressures ...]
-                                           [--warmup W] [--steps S] [--bench PATH]
+                                           [--warmup W] [--steps S] [--repeat R] [--bench PATH]
 
-Each run is its own process (its peak memory is its own). Results already in DIR/runs/ are reused,
+Each run is its own process (its peak memory is its own); with --repeat R each flume and method
+runs R times and the fastest run is reported. Results already in DIR/runs/ are reused,
 so an interrupted report resumes where it stopped; --fresh runs them all again.
 """
 import argparse
@@ -33,13 +34,22 @@ PRESSURES = ["bicgstab_jacobi", "bicgstab_ilu0", "amg", "gnn"]
 PPE = ["bicgstab_jacobi", "bicgstab_ilu0", "amg"]
 LABELS = {"bicgstab_jacobi": "Jacobi-BiCGSTAB", "bicgstab_ilu0": "ILU(0)-BiCGSTAB", "amg": "AMG-BiCGSTAB",
           "gnn": "network (K = 0)"}
-FIELDS = ["label", "pressure", "n_fluid", "n_total", "threads", "warmup", "steps", "ppe_iterations",
+FIELDS = ["label", "pressure", "repeats", "n_fluid", "n_total", "threads", "warmup", "steps", "ppe_iterations",
           "neighbours_s", "operators_s", "assembly_s", "solve_s", "gnn_s", "residuals_s", "rest_s", "pressure_s", "step_s",
           "particle_steps_per_s", "bytes_per_particle", "peak_bytes"]
 
 
-def run_one(bench, label, pressure, args, runs_dir):
-    path = os.path.join(runs_dir, f"{label}_{pressure}.json")
+def run_best(bench, label, pressure, args, runs_dir):
+    """The fastest (by whole-step time) of --repeat runs: this machine's timings vary by tens of
+    per cent from run to run with the load of its host, and the fastest run is the least disturbed."""
+    runs = [run_one(bench, label, pressure, args, runs_dir, k) for k in range(args.repeat)]
+    best = min(runs, key=lambda r: r["step_s"])
+    best["repeats"] = len(runs)
+    return best
+
+
+def run_one(bench, label, pressure, args, runs_dir, k=0):
+    path = os.path.join(runs_dir, f"{label}_{pressure}.json" if k == 0 else f"{label}_{pressure}.{k}.json")
     if os.path.exists(path) and not args.fresh:
         with open(path) as f:
             return json.load(f)
@@ -147,6 +157,7 @@ def main():
     ap.add_argument("--pressures", default=",".join(PRESSURES))
     ap.add_argument("--warmup", type=int, default=10)
     ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each flume and method; the fastest is kept")
     ap.add_argument("--fresh", action="store_true", help="run every flume again, ignoring earlier results")
     args = ap.parse_args()
     sizes = [s for s in args.sizes.split(",") if s]
@@ -157,13 +168,15 @@ def main():
     for p in pressures:
         if p not in PRESSURES:
             sys.exit(f"error: unknown pressure '{p}' (expected one of {', '.join(PRESSURES)})")
+    if args.repeat < 1 or args.steps < 1 or args.warmup < 0:
+        sys.exit("error: --repeat and --steps must be positive, --warmup not negative")
     if not os.access(args.bench, os.X_OK):
         sys.exit(f"error: {args.bench} not found; build first (scripts/build.sh)")
     runs_dir = os.path.join(args.out, "runs")
     os.makedirs(runs_dir, exist_ok=True)
     print(f"scaling report: {len(sizes)} flumes x {len(pressures)} pressure methods, "
           f"{args.warmup} + {args.steps} steps each, results in {args.out}", flush=True)
-    rows = [run_one(args.bench, s, p, args, runs_dir) for s in sizes for p in pressures]
+    rows = [run_best(args.bench, s, p, args, runs_dir) for s in sizes for p in pressures]
     with open(os.path.join(args.out, "scaling.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
         w.writeheader()
