@@ -1,5 +1,5 @@
 // Cost of a time step of the Lobovsky dam break at H/dx = 30 and 60 for each scheme (conventional
-// and cq operators) and PPE solver, split into neighbours, operators, PPE assembly, PPE solve and
+// and cq operators) and PPE solver (Jacobi, ILU(0), AMG), split into neighbours, operators, PPE assembly, PPE solve and
 // the rest. Not a test: it prints figures.
 //   build/bench/isph_bench_step [STEPS]     (default 400 steps from the start of the run)
 #include <fmt/format.h>
@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
              "particle-steps/s");
   for (const double h_over_dx : {30.0, 60.0}) {
     for (const std::string scheme : {"conventional", "cq"})
-    for (const std::string solver : {"bicgstab_jacobi", "bicgstab_ilu0"}) {
+    for (const std::string solver : {"bicgstab_jacobi", "bicgstab_ilu0", "amg"}) {
       const double dx = 0.3 / h_over_dx;
       isph::CaseConfig c = isph::load_case(ISPH_CASES_DIR "/dam_break_lobovsky_h300.toml",
                                            {fmt::format("resolution.dx={}", dx), "solver.linear_solver=" + solver,
