@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
     const auto phase = [&](double now, double then) { return (now - then) * per; };
     const double total = phase(t.total(), before.total());
     const isph::Particles& P = sim.particles();
+    const double peak = peak_resident_bytes();
     fmt::print("{{\"length\": {}, \"depth\": {}, \"pressure\": \"{}\", \"n_fluid\": {}, \"n_total\": {}, "
                "\"threads\": {}, \"warmup\": {}, \"steps\": {}, \"construct_s\": {:.4g}, "
                "\"neighbours_s\": {:.5g}, \"operators_s\": {:.5g}, \"assembly_s\": {:.5g}, \"solve_s\": {:.5g}, "
@@ -111,8 +112,7 @@ int main(int argc, char** argv) {
                phase(t.neighbours, before.neighbours), phase(t.operators, before.operators),
                phase(t.assembly, before.assembly), phase(t.solve, before.solve), phase(t.gnn, before.gnn),
                phase(t.residuals, before.residuals), phase(t.rest, before.rest), total, phase(t.pressure(), before.pressure()),
-               double(iterations) * per, gnn_steps, peak_resident_bytes(),
-               peak_resident_bytes() / double(P.n_fluid), double(P.n_fluid) / total);
+               double(iterations) * per, gnn_steps, peak, peak / double(P.n_fluid), double(P.n_fluid) / total);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "isph_bench_scaling: %s\n", e.what());
     return 1;

@@ -1,6 +1,6 @@
 // Cost of a time step of the Lobovsky dam break at H/dx = 30 and 60 for each scheme (conventional
-// and cq operators) and PPE solver (Jacobi, ILU(0), AMG), split into neighbours, operators, PPE assembly, PPE solve and
-// the rest. Not a test: it prints figures.
+// and cq operators) and PPE solver (Jacobi, ILU(0), AMG), split into neighbours, operators, PPE
+// assembly, PPE solve and the rest. Not a test: it prints figures.
 //   build/bench/isph_bench_step [STEPS]     (default 400 steps from the start of the run)
 #include <fmt/format.h>
 #include <omp.h>

@@ -6,14 +6,12 @@
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
 
-#include "core/stopwatch.hpp"
 
 namespace isph {
 
@@ -174,7 +172,6 @@ AmgPreconditioner::~AmgPreconditioner() = default;
 
 void AmgPreconditioner::set_row_space(const std::vector<std::uint32_t>* particle_of, std::size_t space) {
   particle_of_ = particle_of;
-  if (space != space_) solves_since_setup_ = params_.setup_interval;  // a new space: a new hierarchy
   space_ = space;
 }
 
@@ -188,9 +185,7 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
   rows_ = a.rows;
   const bool rebuild = resized || !h.amg || solves_since_setup_ >= params_.setup_interval;
   if (rebuild) {
-    const auto t0 = std::chrono::steady_clock::now();
     h.build_hierarchy();
-    setup_seconds_ += seconds_since(t0);
     ++setups_;
     solves_since_setup_ = 0;
   }
@@ -201,22 +196,13 @@ void AmgPreconditioner::apply(const double* r, double* z) const {
   Hypre& h = *hypre_;
   double* b = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.b)));
   double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.x)));
-  std::memset(b, 0, space_ * sizeof(double));
-  std::memset(x, 0, space_ * sizeof(double));
-  if (particle_of_) {
-    const std::uint32_t* map = particle_of_->data();
-    for (std::size_t i = 0; i < rows_; ++i) b[map[i]] = r[i];
-  } else {
-    std::memcpy(b, r, rows_ * sizeof(double));
-  }
+  const std::uint32_t* map = particle_of_ ? particle_of_->data() : nullptr;
+  std::memset(b, 0, space_ * sizeof(double));  // zero on the identity rows
+  std::memset(x, 0, space_ * sizeof(double));  // the V-cycle starts from zero
+  for (std::size_t i = 0; i < rows_; ++i) b[map ? map[i] : i] = r[i];
   HYPRE_BoomerAMGSolve(h.amg, reinterpret_cast<HYPRE_ParCSRMatrix>(h.matrix), h.b, h.x);
   HYPRE_ClearAllErrors();  // "not converged" within one cycle is the intended use, not an error
-  if (particle_of_) {
-    const std::uint32_t* map = particle_of_->data();
-    for (std::size_t i = 0; i < rows_; ++i) z[i] = x[map[i]];
-  } else {
-    std::memcpy(z, x, rows_ * sizeof(double));
-  }
+  for (std::size_t i = 0; i < rows_; ++i) z[i] = x[map ? map[i] : i];
 }
 
 }  // namespace isph

@@ -31,7 +31,7 @@ class AmgPreconditioner final : public Preconditioner {
 
   // The map from the matrix's rows to the rows of the fixed space (row r is particle
   // particle_of[r] of `space`); kept by reference until the next call. Without it the space is
-  // the matrix's own rows.
+  // the matrix's own rows. A space of another size gets a new hierarchy at the next setup.
   void set_row_space(const std::vector<std::uint32_t>* particle_of, std::size_t space);
 
   void setup(const CsrMatrix& a) override;
@@ -41,8 +41,7 @@ class AmgPreconditioner final : public Preconditioner {
   bool rebuilds_next() const { return setups_ == 0 || solves_since_setup_ >= params_.setup_interval; }
   void apply(const double* r, double* z) const override;
 
-  int setups() const { return setups_; }            // hierarchies built so far
-  double setup_seconds() const { return setup_seconds_; }  // time spent building them
+  int setups() const { return setups_; }  // hierarchies built so far
 
  private:
   struct Hypre;  // hypre's handles, kept out of this header
@@ -53,7 +52,6 @@ class AmgPreconditioner final : public Preconditioner {
   std::size_t rows_ = 0;    // rows of the matrix of the last setup
   int solves_since_setup_ = 0;
   int setups_ = 0;
-  double setup_seconds_ = 0.0;
 };
 
 }  // namespace isph
