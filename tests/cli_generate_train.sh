@@ -5,7 +5,7 @@
 #  2. `isph train` for a few epochs gives a model whose test error on p - p_s is below both trivial
 #     baselines, predicting zero (relative error 1) and the previous step's p - p_s;
 #  3. a training run killed after a checkpoint and resumed ends with the same metrics;
-#  4. `isph model info` prints the record, and the Python rebuild of the network (tools/gnn_model.py,
+#  4. `isph model info` prints the record, `isph model evaluate` scores the test set as the training log did, and the Python rebuild of the network (tools/gnn_model.py,
 #     PyTorch) reproduces the C++ inference engine on a test frame;
 #  5. the solver runs with that model in every pressure mode (tests/gnn_modes.sh), and refuses model
 #     files that are not one or were trained for other inputs.
@@ -64,6 +64,17 @@ err=$(metric test_rel_l2); persistence=$(metric test_persistence_rel_l2)
 echo "test relative L2 error of p - p_s: model $err, previous-step baseline $persistence, zero baseline 1"
 awk -v e="$err" -v p="$persistence" 'BEGIN { exit !(e < p && e < 1.0) }' || { echo "the model does not beat both baselines"; exit 1; }
 head -n1 "$work/model/full.training.csv" | grep -q "^epoch,train_loss,test_loss,test_rel_l2"
+# `isph model evaluate` scores with the inference engine what the trainer scored with libtorch: the
+# same figures up to float32 rounding in two different orders of summation (1e-3 relative).
+"$isph" model evaluate "$work/model/full.h5" --data "$work/full" > "$work/evaluate.txt"
+cat "$work/evaluate.txt"
+awk -v e="$err" -v p="$persistence" '{ for (i = 1; i <= NF; ++i) { if ($i == "surface") m = $(i + 1); if ($i == "persistence") q = $(i + 1) } }
+  END { m += 0; q += 0; exit !(m > 0 && q > 0 && (m - e) ^ 2 <= (1e-3 * e) ^ 2 && (q - p) ^ 2 <= (1e-3 * p) ^ 2) }' "$work/evaluate.txt" ||
+  { echo "model evaluate disagrees with the training record ($err, $persistence)"; exit 1; }
+set +e
+"$isph" model evaluate "$work/model/full.h5" --data "$work/full" --split validation 2> "$work/split.log"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "split must be train or test" "$work/split.log" || { cat "$work/split.log"; echo "expected a refusal of the split, exit 2"; exit 1; }
 test "$(wc -l < "$work/model/full.training.csv")" -eq 61
 
 # Kill a training run once it has checkpointed, resume it: the same final metrics.

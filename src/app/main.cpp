@@ -69,6 +69,13 @@ int main(int argc, char** argv) {
   predict_cmd->add_option("--trajectory", predict.trajectory, "Trajectory group (default 00000)");
   predict_cmd->add_option("--frame", predict.frame, "Frame index (default 0)");
   predict_cmd->add_option("--out", predict.out, "CSV file to write")->required();
+  isph::ModelEvaluateOptions evaluate;
+  CLI::App* evaluate_cmd =
+      model_cmd->add_subcommand("evaluate", "One-step error of p - p_s over a dataset split, beside the persistence baseline");
+  evaluate_cmd->add_option("model", evaluate.model, "Model file (.h5)")->required();
+  evaluate_cmd->add_option("--data", evaluate.data_dir, "Dataset directory")->required();
+  evaluate_cmd->add_option("--split", evaluate.split, "train or test (default test)");
+  evaluate_cmd->add_option("--frame-stride", evaluate.frame_stride, "Use every k-th frame (default 1)")->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
@@ -85,5 +92,6 @@ int main(int argc, char** argv) {
   }
   if (*info_cmd) return isph::model_info_command(info_model);
   if (*predict_cmd) return isph::model_predict_command(predict);
+  if (*evaluate_cmd) return isph::model_evaluate_command(evaluate);
   return 2;
 }

@@ -32,6 +32,14 @@ void print_json_block(const char* title, const std::string& text) {
   }
 }
 
+// Loads the model and checks it fits the dataset's spacing (runtime_error naming both otherwise).
+ModelRecord read_model_for(const std::string& model, const DatasetInfo& info) {
+  ModelRecord r = read_model_file(model);
+  if (std::abs(info.dx - r.dx) > 1e-9 * r.dx)
+    throw std::runtime_error(fmt::format("{}: the model was trained at dx = {:g} m, the dataset has dx = {:g} m", model, r.dx, info.dx));
+  return r;
+}
+
 }  // namespace
 
 int model_info_command(const std::string& path) {
@@ -67,10 +75,7 @@ int model_predict_command(const ModelPredictOptions& o) {
   ModelRecord r;
   Trajectory t;
   try {
-    r = read_model_file(o.model);
-    const DatasetInfo info = read_dataset_info(o.data_dir);
-    if (std::abs(info.dx - r.dx) > 1e-9 * r.dx)
-      throw std::runtime_error(fmt::format("{}: the model was trained at dx = {:g} m, the dataset has dx = {:g} m", o.model, r.dx, info.dx));
+    r = read_model_for(o.model, read_dataset_info(o.data_dir));
     const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
     t = read_trajectory(f.open_group(o.trajectory));
     if (o.frame < 0 || static_cast<std::size_t>(o.frame) >= t.frames)
@@ -110,6 +115,50 @@ int model_predict_command(const ModelPredictOptions& o) {
   }
   fmt::print("{} {} frame {}: {} fluid particles, {} edges, relative L2 error of p - p_s off the free surface {:.4f}\n", o.split, o.trajectory,
              o.frame, n, graph.edges(), r2 > 0 ? std::sqrt(e2 / r2) : 0.0);
+  return 0;
+}
+
+int model_evaluate_command(const ModelEvaluateOptions& o) {
+  try {
+    const DatasetInfo info = read_dataset_info(o.data_dir);
+    const ModelRecord r = read_model_for(o.model, info);
+    if (o.split != "train" && o.split != "test") throw std::runtime_error("--split must be train or test (got " + o.split + ")");
+    const std::vector<std::string>& groups = o.split == "train" ? info.train_groups : info.test_groups;
+    const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
+    GnnInference engine(r.model);
+    GnnGraph graph;
+    std::vector<float> inputs, out;
+    double e2 = 0, r2 = 0, q2 = 0;
+    std::size_t frames = 0;
+    for (const std::string& g : groups) {
+      const Trajectory t = read_trajectory(f.open_group(g));
+      const std::size_t n = t.n_fluid;
+      inputs.resize(n * kGnnInputs), out.resize(n);
+      for (std::size_t fr = 0; fr < t.frames; fr += static_cast<std::size_t>(o.frame_stride)) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto x = t.gnn_inputs(fr, i);
+          std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
+        }
+        build_gnn_graph(t.position.data() + t.at(fr, 0) * 2, n, r.model.arch.r0_over_dx * r.dx, r.model.arch.normalised_aggregation, graph);
+        engine.run(inputs.data(), graph, out.data());
+        const double ps_max = frame_max_hydrostatic(t, fr);
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t k = t.at(fr, i);
+          if (t.free_surface[k] || is_outlier_particle(t, fr, i, ps_max)) continue;  // as the training log scores
+          e2 += std::pow(double(out[i]) - t.p_dynamic[k], 2);
+          q2 += std::pow(double(t.p_previous_dynamic[k]) - t.p_dynamic[k], 2);
+          r2 += std::pow(double(t.p_dynamic[k]), 2);
+        }
+        ++frames;
+      }
+    }
+    const auto ratio = [&](double a) { return r2 > 0 ? std::sqrt(a / r2) : 0.0; };
+    fmt::print("{} on {} {} ({} trajectories, {} frames): relative L2 of p - p_s off the free surface {:.6f}, persistence {:.6f}\n",
+               o.model, o.data_dir, o.split, groups.size(), frames, ratio(e2), ratio(q2));
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
   return 0;
 }
 
