@@ -5,8 +5,9 @@
 #  2. `isph train` for a few epochs gives a model whose test error on p - p_s is below both trivial
 #     baselines, predicting zero (relative error 1) and the previous step's p - p_s;
 #  3. a training run killed after a checkpoint and resumed ends with the same metrics;
-#  4. `isph model info` prints the record, `isph model evaluate` scores the test set as the training log did, and the Python rebuild of the network (tools/gnn_model.py,
-#     PyTorch) reproduces the C++ inference engine on a test frame;
+#  4. `isph model info` prints the record, `isph model evaluate` scores the test set as the training
+#     log did, and the Python rebuild of the network (tools/gnn_model.py, PyTorch) reproduces the
+#     C++ inference engine on a test frame;
 #  5. the solver runs with that model in every pressure mode (tests/gnn_modes.sh), and refuses model
 #     files that are not one or were trained for other inputs.
 set -eu
