@@ -40,6 +40,29 @@ ModelRecord read_model_for(const std::string& model, const DatasetInfo& info) {
   return r;
 }
 
+// The network's p - p_s on one frame of a trajectory: its inputs and graph as the solver builds
+// them, through the inference engine. The buffers are reused from call to call.
+struct FramePredictor {
+  explicit FramePredictor(const ModelRecord& r) : record(r), engine(r.model) {}
+  const ModelRecord& record;
+  GnnInference engine;
+  std::vector<float> inputs, out;
+  GnnGraph graph;
+
+  const std::vector<float>& run(const Trajectory& t, std::size_t frame) {
+    const std::size_t n = t.n_fluid;
+    inputs.resize(n * kGnnInputs), out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto x = t.gnn_inputs(frame, i);
+      std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
+    }
+    const GnnArchitecture& a = record.model.arch;
+    build_gnn_graph(t.position.data() + t.at(frame, 0) * 2, n, a.r0_over_dx * record.dx, a.normalised_aggregation, graph);
+    engine.run(inputs.data(), graph, out.data());
+    return out;
+  }
+};
+
 }  // namespace
 
 int model_info_command(const std::string& path) {
@@ -85,15 +108,8 @@ int model_predict_command(const ModelPredictOptions& o) {
     return 2;
   }
   const std::size_t n = t.n_fluid, f = static_cast<std::size_t>(o.frame);
-  std::vector<float> inputs(n * kGnnInputs), out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto x = t.gnn_inputs(f, i);
-    std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
-  }
-  GnnGraph graph;
-  build_gnn_graph(t.position.data() + t.at(f, 0) * 2, n, r.model.arch.r0_over_dx * r.dx, r.model.arch.normalised_aggregation, graph);
-  GnnInference engine(r.model);
-  engine.run(inputs.data(), graph, out.data());
+  FramePredictor predictor(r);
+  const std::vector<float>& out = predictor.run(t, f);
   double e2 = 0, r2 = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = t.at(f, i);
@@ -114,7 +130,7 @@ int model_predict_command(const ModelPredictOptions& o) {
     return 2;
   }
   fmt::print("{} {} frame {}: {} fluid particles, {} edges, relative L2 error of p - p_s off the free surface {:.4f}\n", o.split, o.trajectory,
-             o.frame, n, graph.edges(), r2 > 0 ? std::sqrt(e2 / r2) : 0.0);
+             o.frame, n, predictor.graph.edges(), r2 > 0 ? std::sqrt(e2 / r2) : 0.0);
   return 0;
 }
 
@@ -125,22 +141,14 @@ int model_evaluate_command(const ModelEvaluateOptions& o) {
     if (o.split != "train" && o.split != "test") throw std::runtime_error("--split must be train or test (got " + o.split + ")");
     const std::vector<std::string>& groups = o.split == "train" ? info.train_groups : info.test_groups;
     const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
-    GnnInference engine(r.model);
-    GnnGraph graph;
-    std::vector<float> inputs, out;
+    FramePredictor predictor(r);
     double e2 = 0, r2 = 0, q2 = 0;
     std::size_t frames = 0;
     for (const std::string& g : groups) {
       const Trajectory t = read_trajectory(f.open_group(g));
       const std::size_t n = t.n_fluid;
-      inputs.resize(n * kGnnInputs), out.resize(n);
       for (std::size_t fr = 0; fr < t.frames; fr += static_cast<std::size_t>(o.frame_stride)) {
-        for (std::size_t i = 0; i < n; ++i) {
-          const auto x = t.gnn_inputs(fr, i);
-          std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
-        }
-        build_gnn_graph(t.position.data() + t.at(fr, 0) * 2, n, r.model.arch.r0_over_dx * r.dx, r.model.arch.normalised_aggregation, graph);
-        engine.run(inputs.data(), graph, out.data());
+        const std::vector<float>& out = predictor.run(t, fr);
         const double ps_max = frame_max_hydrostatic(t, fr);
         for (std::size_t i = 0; i < n; ++i) {
           const std::size_t k = t.at(fr, i);
