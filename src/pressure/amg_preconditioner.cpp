@@ -183,7 +183,7 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
   if (resized) h.make_vectors(space_);
   h.copy_matrix(a, particle_of_, space_);  // the fine level always smooths with this step's matrix
   rows_ = a.rows;
-  const bool rebuild = resized || !h.amg || solves_since_setup_ >= params_.setup_interval;
+  const bool rebuild = resized || rebuilds_next();
   if (rebuild) {
     h.build_hierarchy();
     ++setups_;
