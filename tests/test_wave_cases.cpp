@@ -110,8 +110,9 @@ TEST(Sloshing, LeftWallElevationConvergesToTheLinearSolution) {
 
 TEST(Sloshing, CqSchemeFollowsTheLinearSolution) {
   // The cq scheme at L/dx = 50 over the same window, held to the conventional scheme's bound.
-  // The paper finds its error below the conventional scheme's; here it is not. One draw, the unperturbed lattice: 11.6 %. Perturbed by 1e-9 dx (seeds 1 and 2) the cq run
-  // gives 16.2 % and 16.0 %, above this bound, where the conventional scheme's median is 10.9 %
+  // The paper finds its error below the conventional scheme's; here it is not. One draw, the
+  // unperturbed lattice: 11.6 %. Perturbed by 1e-9 dx (seeds 1 and 2) the cq run gives 16.2 %
+  // and 16.0 %, above this bound, where the conventional scheme's median is 10.9 %
   // (README, "Clean pressure": a shortfall of the clean-pressure work). A change of summation
   // order (renumbering the particles, say) can therefore fail this test without a change of
   // physics; the conventional test above takes a median for that reason.
