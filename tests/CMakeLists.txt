@@ -10,6 +10,7 @@ add_executable(isph_unit_tests
   test_analytical.cpp
   test_gnn_inference.cpp
   test_linear_solvers.cpp
+  test_wall_wetness.cpp
 )
 target_link_libraries(isph_unit_tests PRIVATE isph_core GTest::gtest_main)
 gtest_discover_tests(isph_unit_tests)

@@ -3,11 +3,11 @@
 clean-pressure changes, side by side, and writes report.md.
 
 usage: noise_report.py [--out out/noise_report] [--isph build/isph] [--quick] [--seeds N]
-                       [--jobs J] [--fine]
+                       [--jobs J] [--fine] [--set KEY=VALUE ...]
 
 "before" is the solver before the clean-pressure changes (free-surface particles not shifted, A = 2,
-no speed floor, the density error of the source measured against 1 everywhere); "after" is the
-solver's defaults and the case files. Cases:
+no speed floor, the density error of the source measured against 1 everywhere, dry wall particles
+counted as fluid); "after" is the solver's defaults and the case files, with the --set values. Cases:
 - sloshing Sec. 3.2 at L/dx = 50 to t = 12.516 s (t sqrt(g/L) = 39.2), probes every step, both
   schemes, with the shipped case's settings (alpha = 0.1, SPS) and with the paper's (alpha = 0.01,
   laminar): noise index of the left-wall pressure at y = d/2 over t in [1, 12.5] s, the hf rms of
@@ -39,7 +39,8 @@ ROOT = os.path.dirname(HERE)
 
 CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
-               "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false"],
+               "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false",
+               "--set", "solver.dry_walls=false"],
     "after": [],
 }
 SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}
@@ -130,6 +131,8 @@ def main():
     ap.add_argument("--seeds", type=int, default=None)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--fine", action="store_true")
+    ap.add_argument("--set", action="append", default=[], dest="sets", metavar="KEY=VALUE",
+                    help="a case-file value for the after runs (repeatable), e.g. solver.dry_walls=true")
     a = ap.parse_args()
     if not os.path.isfile(a.isph):
         sys.exit(f"error: {a.isph}: no such program (scripts/build.sh builds it)")
@@ -141,6 +144,8 @@ def main():
 
     jobs = []  # (key, case, options)
     for cfg, cfg_opts in CONFIGS.items():
+        if cfg == "after":
+            cfg_opts = cfg_opts + [x for kv in a.sets for x in ("--set", kv)]
         for sname, scheme in SCHEMES.items():
             for k, (setting, set_opts) in enumerate(SLOSHING_SETTINGS.items()):
                 opts = ["--set", "resolution.dx=0.02", "--set", f"time.end={end}", "--set", "time.sample_interval=0",
@@ -158,8 +163,8 @@ def main():
     lines = ["# Noise report", "",
              f"`tools/noise_report.py{' --quick' if a.quick else ''}`; sloshing to t = {end} s; "
              f"{seeds} seed(s) of a 1e-9 dx perturbation for the dam break. before: free-surface particles "
-             "not shifted, A = 2, no speed floor, density error against 1 (before the clean-pressure changes); "
-             "after: the defaults and the case files.", ""]
+             "not shifted, A = 2, no speed floor, density error against 1, dry walls counted (before the clean-pressure changes); "
+             "after: the defaults and the case files" + (f", with {', '.join(a.sets)}" if a.sets else "") + ".", ""]
     lines += ["## Sloshing Sec. 3.2, L/dx = 50, left wall", "",
               "| settings | solver | metric | before | after |", "|---|---|---|---|---|"]
     for setting in SLOSHING_SETTINGS:

@@ -127,6 +127,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.max_iterations", c.max_iterations);
   get(r, root, "solver.alpha", c.alpha);
   get(r, root, "solver.surface_density_reference", c.surface_density_reference);
+  get(r, root, "solver.dry_walls", c.dry_walls);
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);
   get(r, root, "solver.shifting", c.shifting);
   get(r, root, "solver.shifting_coefficient", c.shifting_coefficient);

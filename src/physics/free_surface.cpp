@@ -7,22 +7,25 @@
 namespace isph {
 
 void compute_density_ratio(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
-                           const CubicSpline2D& kernel, double lattice_sum) {
+                           const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness) {
   const std::size_t nf = particles.n_fluid;
   const double w0 = kernel.value(0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     double s = w0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) s += pairs.w[k];
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const std::uint32_t j = list.index[k];
+      s += (wall_wetness && j >= nf) ? pairs.w[k] * wall_wetness[j - nf] : pairs.w[k];
+    }
     particles.density_ratio[i] = s / lattice_sum;
   }
 }
 
 void FreeSurfaceDetector::detect(Particles& particles, const NeighbourList& list,
                                  const PairGeometry& pairs, const CubicSpline2D& kernel,
-                                 double lattice_sum) {
+                                 double lattice_sum, const double* wall_wetness) {
   const std::size_t nf = particles.n_fluid;
-  compute_density_ratio(particles, list, pairs, kernel, lattice_sum);
+  compute_density_ratio(particles, list, pairs, kernel, lattice_sum, wall_wetness);
   const double threshold = params_.density_ratio_threshold;
   candidate_.resize(nf);
   // Free-surface particles for the fs_pa test: those of the previous detection, and those whose
@@ -37,6 +40,7 @@ void FreeSurfaceDetector::detect(Particles& particles, const NeighbourList& list
     for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
       if (pairs.w[k] <= 0.0) continue;
       const std::uint32_t j = list.index[k];
+      if (wall_wetness && j >= nf && wall_wetness[j - nf] < 0.5) continue;  // a dry wall particle
       ++n_inside;
       if (j < nf && candidate_[j]) ++n_candidates;
       // Direction from i to j.

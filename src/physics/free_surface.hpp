@@ -29,9 +29,11 @@ class FreeSurfaceDetector {
   explicit FreeSurfaceDetector(FreeSurfaceParameters params = {}) : params_(params) {}
 
   // Writes particles.density_ratio (fluid) and particles.free_surface (1 = free surface, walls 0).
-  // lattice_sum is the full-neighbourhood kernel sum (lattice_kernel_sum).
+  // lattice_sum is the full-neighbourhood kernel sum (lattice_kernel_sum). wall_wetness (per
+  // wall particle, physics/wall_wetness.hpp; null: all wet) weighs the wall particles in the
+  // density ratio, and only wall particles at least half wet fill a quadrant.
   void detect(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
-              const CubicSpline2D& kernel, double lattice_sum);
+              const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness = nullptr);
 
  private:
   FreeSurfaceParameters params_;
@@ -40,7 +42,7 @@ class FreeSurfaceDetector {
 
 // Computes density ratios only (used where the free surface is not re-detected).
 void compute_density_ratio(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
-                           const CubicSpline2D& kernel, double lattice_sum);
+                           const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness = nullptr);
 
 // p_s = rho * g * z on fluid particles (0 on free-surface and wall particles), with g = -gravity_y.
 class HydrostaticReference {

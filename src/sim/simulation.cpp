@@ -61,8 +61,13 @@ Simulation::Simulation(const CaseConfig& config)
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
+  for (std::size_t i = particles_.n_fluid; i < particles_.size(); ++i) {
+    const auto m = mirror_offset(scene_.solids, scene_.wall_rest_x[i - particles_.n_fluid], particles_.y[i]);
+    wall_mirror_x_.push_back(m[0]);
+    wall_mirror_y_.push_back(m[1]);
+  }
   compute_pairs(true);
-  detector_.detect(particles_, list_, pairs_, kernel_, lattice_sum_);
+  detector_.detect(particles_, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
   hydrostatic_.compute(particles_, gravity_y_);
   for (std::size_t i = 0; i < particles_.n_fluid; ++i) particles_.p[i] = particles_.p_s[i];
 }
@@ -179,7 +184,7 @@ StepReport Simulation::step() {
   // 2. Pressure at r*.
   compute_pairs(false);
   t0 = clock_type::now();
-  detector_.detect(P, list_, pairs_, kernel_, lattice_sum_);
+  detector_.detect(P, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
   hydrostatic_.compute(P, gy);
   ops_.laplacian_coefficients(ctx, lap_);
   ops_.prepare_gradient(ctx);
@@ -220,7 +225,7 @@ StepReport Simulation::step() {
   // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
   compute_pairs(false);
   t0 = clock_type::now();
-  compute_density_ratio(P, list_, pairs_, kernel_, lattice_sum_);
+  compute_density_ratio(P, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
   shifting_.apply(P, list_, pairs_, dt);
   // Last, so that no later position change can move a particle into a wall.
   const BodyStates bodies = motions_.at(static_cast<double>(clock_.step + 1) * dt);
@@ -237,6 +242,12 @@ StepReport Simulation::step() {
   report.wall_crossings = count_wall_crossings(P, scene_.solids, bodies);
   timings_.rest += seconds_since(t0);
   return report;
+}
+
+const double* Simulation::wall_wetness() {
+  if (!config_.dry_walls) return nullptr;
+  compute_wall_wetness(particles_, search_, wall_mirror_x_, wall_mirror_y_, wall_wetness_);
+  return wall_wetness_.data();
 }
 
 void Simulation::fill_density_reference() {

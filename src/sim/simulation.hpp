@@ -28,6 +28,7 @@
 #include "physics/shifting.hpp"
 #include "physics/viscosity.hpp"
 #include "physics/wall_contact.hpp"
+#include "physics/wall_wetness.hpp"
 #include "pressure/gnn/gnn_pressure.hpp"
 #include "pressure/ppe_solver.hpp"
 
@@ -146,6 +147,9 @@ class Simulation {
   // density_reference_ from each fluid particle's distance to the free surface (see
   // CaseConfig::surface_density_reference).
   void fill_density_reference();
+  // The wall particles' wetness at the current positions, for the density ratio and the
+  // free-surface detection (null when solver.dry_walls is off; physics/wall_wetness.hpp).
+  const double* wall_wetness();
   // The pressure at r* by the configured mode; fills the report's PPE and pressure fields.
   void solve_pressure(const PpeInputs& in, StepReport& report);
 
@@ -178,6 +182,7 @@ class Simulation {
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lap_, lu_, lv_, div_, gx_, gy_;
   std::vector<double> scratch_d_, p_previous_, p_before_gnn_, density_reference_;
+  std::vector<double> wall_mirror_x_, wall_mirror_y_, wall_wetness_;  // per wall particle
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;
