@@ -31,20 +31,20 @@ using namespace isph;
 namespace {
 
 
-struct TiltedTank {
+struct LatticeTank {
   Scene scene;
   Particles P;
   NeighbourList list;
   PairGeometry pairs;
   CubicSpline2D kernel{1.3 * 0.02};
-  std::vector<double> mirror_x, mirror_y, wetness;
+  std::vector<double> wetness;
   double lattice_sum = 0.0, list_radius = 0.0;
   std::unique_ptr<NeighbourSearch> search;
 };
 
 // The tank's water under the surface y = 0.5 + slope (x - 0.5).
-TiltedTank make_tank(double slope) {
-  TiltedTank t;
+LatticeTank make_tank(double slope) {
+  LatticeTank t;
   const CaseConfig c = parse_case(isph::test::sloshing_s32_tank_toml() + "[time]\nend = 1.0\n", "tank.toml", {});
   Particles full;
   t.scene = build_scene(c, 0.0, full);
@@ -62,22 +62,17 @@ TiltedTank make_tank(double slope) {
   t.search->bin(t.P);
   t.search->build(t.P, t.list_radius, t.list);
   t.pairs.compute(t.P, t.list, t.kernel);
-  for (std::size_t i = t.P.n_fluid; i < t.P.size(); ++i) {
-    const auto m = mirror_offset(t.scene.solids, t.P.x[i], t.P.y[i]);
-    t.mirror_x.push_back(m[0]);
-    t.mirror_y.push_back(m[1]);
-  }
-  compute_wall_wetness(t.P, *t.search, t.mirror_x, t.mirror_y, t.wetness);
+  compute_wall_wetness(t.P, *t.search, t.scene.wall_mirror_x, t.scene.wall_mirror_y, t.wetness);
   t.lattice_sum = lattice_kernel_sum(t.kernel, dx);
   return t;
 }
 
 TEST(WallWetness, MirrorImagesLieInTheFluidRegion) {
-  const TiltedTank t = make_tank(0.5);
+  const LatticeTank t = make_tank(0.5);
   const double dx = t.P.dx;
-  for (std::size_t k = 0; k < t.mirror_x.size(); ++k) {
+  for (std::size_t k = 0; k < t.scene.wall_mirror_x.size(); ++k) {
     const double x = t.P.x[t.P.n_fluid + k], y = t.P.y[t.P.n_fluid + k];
-    const double mx = x + t.mirror_x[k], my = y + t.mirror_y[k];
+    const double mx = x + t.scene.wall_mirror_x[k], my = y + t.scene.wall_mirror_y[k];
     double nearest = 1e300, depth = 0.0, beyond = 0.0;
     int inside = 0;
     for (const Solid& s : t.scene.solids) {
@@ -97,7 +92,7 @@ TEST(WallWetness, MirrorImagesLieInTheFluidRegion) {
 }
 
 TEST(WallWetness, WallsAreWetUpToTheContactLineAndDryAbove) {
-  const TiltedTank t = make_tank(0.5);
+  const LatticeTank t = make_tank(0.5);
   const double dx = t.P.dx;
   // The top fluid particle of each lattice column.
   std::map<long, double> top_of;
@@ -110,7 +105,7 @@ TEST(WallWetness, WallsAreWetUpToTheContactLineAndDryAbove) {
     const double x = t.P.x[t.P.n_fluid + k], y = t.P.y[t.P.n_fluid + k];
     if (y < 0.0) continue;  // the bottom
     // The column of the mirror image: the fluid the wall particle stands in for.
-    const double top = top_of.at(std::lround((x + t.mirror_x[k]) / dx - 0.5));
+    const double top = top_of.at(std::lround((x + t.scene.wall_mirror_x[k]) / dx - 0.5));
     if (y <= top + 1e-12) {
       EXPECT_NEAR(t.wetness[k], 1.0, 1e-9) << "wall particle at (" << x << ", " << y << ")";
       ++wet;
@@ -124,7 +119,7 @@ TEST(WallWetness, WallsAreWetUpToTheContactLineAndDryAbove) {
 }
 
 TEST(WallWetness, ContactLineParticlesHaveTheDensityRatioOfTheSurface) {
-  TiltedTank t = make_tank(0.0);
+  LatticeTank t = make_tank(0.0);
   const double dx = t.P.dx;
   const auto top_ratios = [&](const double* wetness) {
     compute_density_ratio(t.P, t.list, t.pairs, t.kernel, t.lattice_sum, wetness);

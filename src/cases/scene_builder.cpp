@@ -163,6 +163,9 @@ Scene build_scene(const CaseConfig& c, double excursion, Particles& P) {
     P.add(x, y, ParticleKind::wall);
     scene.wall_rest_x.push_back(x);
     scene.wall_body.push_back(body);
+    const auto m = mirror_offset(scene.solids, x, y);
+    scene.wall_mirror_x.push_back(m[0]);
+    scene.wall_mirror_y.push_back(m[1]);
     dedup.insert(x, y);
   };
   for (int k = 0; k < layers; ++k)

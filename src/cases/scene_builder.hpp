@@ -24,6 +24,9 @@ struct Scene {
   // horizontally only, so a wall particle keeps its y).
   std::vector<double> wall_rest_x;
   std::vector<BodyId> wall_body;
+  // Per wall particle, the offset from its rest position to its mirror image across the nearest
+  // face of the fluid region (mirror_offset; physics/wall_wetness.hpp).
+  std::vector<double> wall_mirror_x, wall_mirror_y;
 
   // The region outside which a particle has left the domain (a divergence).
   GridBounds domain() const;

@@ -42,6 +42,11 @@ void make_counter_clockwise(std::vector<std::array<double, 2>>& v);
 // Axis-aligned bounding box {xmin, ymin, xmax, ymax} of a polygon or circle solid.
 std::array<double, 4> bounding_box(const Solid& s);
 
+// The offset from a point inside the solids to its mirror image across the nearest face of the
+// fluid region: twice the way out of every solid it lies in (alternating projections, exact for
+// a tank's faces and corners). Zero for a point in the fluid.
+std::array<double, 2> mirror_offset(const std::vector<Solid>& solids, double x, double y);
+
 }  // namespace isph
 
 namespace isph {

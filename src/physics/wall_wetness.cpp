@@ -6,23 +6,6 @@
 
 namespace isph {
 
-std::array<double, 2> mirror_offset(const std::vector<Solid>& solids, double x, double y) {
-  double px = x, py = y;
-  for (int pass = 0; pass < 8; ++pass) {
-    bool moved = false;
-    for (const Solid& s : solids) {
-      const SignedDistance sd = signed_distance(s, px, py);
-      if (sd.d < 0.0) {
-        px -= sd.d * sd.nx;
-        py -= sd.d * sd.ny;
-        moved = true;
-      }
-    }
-    if (!moved) break;
-  }
-  return {2.0 * (px - x), 2.0 * (py - y)};
-}
-
 void compute_wall_wetness(const Particles& P, const NeighbourSearch& search, const std::vector<double>& mirror_x,
                           const std::vector<double>& mirror_y, std::vector<double>& wetness) {
   const std::size_t nf = P.n_fluid, n = P.size();

@@ -13,21 +13,16 @@
 // in the density ratio and the free-surface detection only: the pressure gradient, divergence
 // and Laplacian keep every wall particle (leaving the dry ones out of them made the sloshing at
 // the paper's settings far worse; README, "Clean pressure").
-#include <array>
 #include <vector>
 
 #include "core/neighbour_search.hpp"
 #include "core/particles.hpp"
-#include "geometry/solids.hpp"
 
 namespace isph {
 
-// The offset from a point inside the solids to its mirror image: twice the way out of every
-// solid it lies in (alternating projections, exact for a tank's faces and corners).
-std::array<double, 2> mirror_offset(const std::vector<Solid>& solids, double x, double y);
-
-// wetness[k] for wall particle n_fluid + k, whose mirror offset is (mirror_x[k], mirror_y[k])
-// (bodies translate, so the offsets stay fixed). `search` holds the particles binned no longer
+// wetness[k] for wall particle n_fluid + k, whose mirror offset (geometry/solids.hpp,
+// Scene::wall_mirror_x/y) is (mirror_x[k], mirror_y[k]) (bodies translate, so the offsets stay
+// fixed). `search` holds the particles binned no longer
 // ago than the last neighbour-list build (its cells reach a spacing beyond any mirror image).
 void compute_wall_wetness(const Particles& particles, const NeighbourSearch& search, const std::vector<double>& mirror_x,
                           const std::vector<double>& mirror_y, std::vector<double>& wetness);

@@ -61,11 +61,6 @@ Simulation::Simulation(const CaseConfig& config)
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
-  for (std::size_t i = particles_.n_fluid; i < particles_.size(); ++i) {
-    const auto m = mirror_offset(scene_.solids, scene_.wall_rest_x[i - particles_.n_fluid], particles_.y[i]);
-    wall_mirror_x_.push_back(m[0]);
-    wall_mirror_y_.push_back(m[1]);
-  }
   compute_pairs(true);
   detector_.detect(particles_, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
   hydrostatic_.compute(particles_, gravity_y_);
@@ -246,7 +241,7 @@ StepReport Simulation::step() {
 
 const double* Simulation::wall_wetness() {
   if (!config_.dry_walls) return nullptr;
-  compute_wall_wetness(particles_, search_, wall_mirror_x_, wall_mirror_y_, wall_wetness_);
+  compute_wall_wetness(particles_, search_, scene_.wall_mirror_x, scene_.wall_mirror_y, wall_wetness_);
   return wall_wetness_.data();
 }
 
