@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "core/kernel.hpp"
 
@@ -31,6 +32,43 @@ TEST(Kernel, GradientIsTheDerivative) {
   EXPECT_EQ(k.value(2.0), 0.0);
   EXPECT_EQ(k.gradient_factor(2.0), 0.0);
   EXPECT_TRUE(std::isfinite(k.gradient_factor(1e-12)));
+}
+
+TEST(Kernel, BatchEvaluationRoundsAsTheScalarOne) {
+  // The pair geometry takes W and F from evaluate_inside_support(); the operators and the tests
+  // reason with value() and gradient_factor(). They must agree to the last bit, at random offsets
+  // and at the branch points (r = h, r -> 2h, r = 0).
+  const CubicSpline2D k(0.013);
+  std::vector<double> rx, ry;
+  unsigned state = 12345;
+  auto uniform = [&state] { state = state * 1664525u + 1013904223u; return (state >> 8) * (1.0 / 16777216.0); };
+  for (int i = 0; i < 20000; ++i) {
+    const double r = uniform() * k.support(), a = uniform() * 2.0 * M_PI;
+    rx.push_back(r * std::cos(a));
+    ry.push_back(r * std::sin(a));
+  }
+  for (double r : {0.0, 1e-12, k.h(), std::nextafter(k.h(), 0.0), std::nextafter(k.support(), 0.0)}) {
+    rx.push_back(r);
+    ry.push_back(0.0);
+  }
+  std::vector<double> w(rx.size()), f(rx.size());
+  k.evaluate_inside_support(rx.data(), ry.data(), rx.size(), w.data(), f.data());
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    const double r = std::sqrt(rx[i] * rx[i] + ry[i] * ry[i]);
+    ASSERT_TRUE(k.inside_support(r));
+    ASSERT_TRUE(k.inside_support_squared(rx[i] * rx[i] + ry[i] * ry[i]));
+    ASSERT_EQ(w[i], k.value(r)) << "r = " << r;
+    ASSERT_EQ(f[i], r > 0.0 ? k.gradient_factor(r) : 0.0) << "r = " << r;
+    ASSERT_GT(w[i], 0.0);
+  }
+  // Next to the edge of the support the squared test decides as the test on r, and both as
+  // W > 0 (r = 2h itself can round either way: q = r / h is rounded).
+  for (double r = 0.999999 * k.support(); r < 1.000001 * k.support(); r += 1e-7 * k.support())
+    for (double s : {r, std::nextafter(r, 0.0), std::nextafter(r, 1.0)}) {
+      const double rs = std::sqrt(s * s);
+      ASSERT_EQ(k.inside_support_squared(s * s), k.inside_support(rs)) << "r = " << s;
+      ASSERT_EQ(k.inside_support(rs), k.value(rs) > 0.0) << "r = " << s;
+    }
 }
 
 TEST(Kernel, LatticeMomentsMatchTheContinuum) {

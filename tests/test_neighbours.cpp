@@ -1,11 +1,18 @@
-// The cell-linked-list search finds exactly the pairs a brute-force search finds.
+// The searches find what a brute-force search finds: the cell-linked-list search its candidate
+// pairs, the pair geometry the pairs inside the kernel support, and the hydrostatic reference each
+// particle's nearest free-surface particle.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
+#include "core/kernel.hpp"
 #include "core/neighbour_search.hpp"
+#include "physics/free_surface.hpp"
+#include "physics/pair_geometry.hpp"
 
 TEST(NeighbourSearch, EqualsBruteForceOnRandomParticles) {
   std::mt19937 rng(42);
@@ -34,4 +41,86 @@ TEST(NeighbourSearch, EqualsBruteForceOnRandomParticles) {
     }
     ASSERT_EQ(found, expected) << "particle " << i;
   }
+}
+
+TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  isph::Particles P;
+  P.dx = 0.01;
+  P.density = 1000.0;
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 60; ++i) P.add((i + 0.5 + u(rng)) * 0.01, (j + 0.5 + u(rng)) * 0.01, isph::ParticleKind::fluid);
+  for (int i = 0; i < 60; ++i) P.add((i + 0.5) * 0.01, -0.005, isph::ParticleKind::wall);
+  const isph::CubicSpline2D kernel(0.013);
+  const double radius = kernel.support() + 0.005;  // with a skin, as in the time loop
+  isph::NeighbourSearch search({-0.02, -0.02, 0.62, 0.42}, radius);
+  isph::NeighbourList candidates;
+  search.bin(P);
+  search.build(P, radius, candidates);
+  isph::PairGeometry pairs;
+  pairs.compute(P, candidates, kernel);
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t k = candidates.begin(i); k < candidates.end(i); ++k) {
+      const std::uint32_t j = candidates.index[k];
+      const double r = std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j]);
+      if (kernel.value(r) > 0.0) expected.push_back(j);
+      else ++skipped;
+    }
+    const isph::NeighbourList& list = pairs.neighbours;
+    ASSERT_EQ(list.count(i), expected.size()) << "particle " << i;
+    for (std::uint32_t k = list.begin(i), e = 0; k < list.end(i); ++k, ++e) {
+      const std::uint32_t j = list.index[k];
+      ASSERT_EQ(j, expected[e]);
+      const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j], r = std::sqrt(rx * rx + ry * ry);
+      ASSERT_EQ(pairs.rx[k], rx);
+      ASSERT_EQ(pairs.ry[k], ry);
+      ASSERT_EQ(pairs.w[k], kernel.value(r));
+      ASSERT_EQ(pairs.f[k], r > 0.0 ? kernel.gradient_factor(r) : 0.0);
+    }
+  }
+  EXPECT_GT(skipped, 0u);  // the skin did bring candidates outside the support
+}
+
+TEST(HydrostaticReference, FindsTheNearestSurfaceParticleAsABruteForceSearch) {
+  // A lattice (so that distances tie, and the tie goes to the lowest index) under a wavy surface,
+  // deep enough that the nearest surface particle lies many search cells away, and a few
+  // scattered surface particles inside (droplets, a bubble).
+  isph::Particles P;
+  P.dx = 0.01;
+  P.density = 1000.0;
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> pick(0, 99);
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < 120; ++i) {
+      const double x = (i + 0.5) * 0.01, y = (j + 0.5) * 0.01;
+      const double surface = 0.6 + 0.15 * std::sin(6.0 * x);
+      if (y > surface) continue;
+      P.add(x, y, isph::ParticleKind::fluid);
+      P.free_surface.back() = (y > surface - 0.01 || pick(rng) == 0) ? 1 : 0;
+    }
+  isph::HydrostaticReference reference;
+  const double gravity = -9.81;
+  reference.compute(P, gravity);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < P.n_fluid; ++i) {
+    if (P.free_surface[i]) {
+      ASSERT_EQ(reference.surface_distance()[i], 0.0);
+      ASSERT_EQ(P.p_s[i], 0.0);
+      continue;
+    }
+    double best = std::numeric_limits<double>::max();
+    std::size_t best_j = 0;
+    for (std::size_t j = 0; j < P.n_fluid; ++j) {
+      if (!P.free_surface[j]) continue;
+      const double dx = P.x[j] - P.x[i], dy = P.y[j] - P.y[i], d2 = dx * dx + dy * dy;
+      if (d2 < best) { best = d2; best_j = j; }  // ascending j: a tie keeps the lowest index
+    }
+    ASSERT_EQ(reference.surface_distance()[i], std::sqrt(best)) << "particle " << i;
+    ASSERT_EQ(P.p_s[i], P.density * -gravity * std::max(P.y[best_j] - P.y[i], 0.0)) << "particle " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 3000u);
 }

@@ -19,7 +19,7 @@ namespace {
 
 struct Cloud {
   Particles P;
-  NeighbourList list;
+  NeighbourList candidates;
   PairGeometry pairs;
   std::vector<char> interior;  // at least one kernel support from the edge of the unit square
   double h = 0.0;
@@ -40,8 +40,8 @@ Cloud make_cloud(int n, double jitter, unsigned seed) {
   const CubicSpline2D kernel(c.h);
   NeighbourSearch search({-dx, -dx, 1.0 + dx, 1.0 + dx}, kernel.support());
   search.bin(c.P);
-  search.build(c.P, kernel.support(), c.list);
-  c.pairs.compute(c.P, c.list, kernel);
+  search.build(c.P, kernel.support(), c.candidates);
+  c.pairs.compute(c.P, c.candidates, kernel);
   const double m = kernel.support();
   for (std::size_t i = 0; i < c.P.size(); ++i)
     c.interior.push_back(c.P.x[i] > m && c.P.x[i] < 1 - m && c.P.y[i] > m && c.P.y[i] < 1 - m);
@@ -69,7 +69,7 @@ std::pair<Errors, Errors> errors(Cloud& c, F f, Fx fx, Fy fy, L lap) {
   const std::size_t n = c.P.size();
   std::vector<double> v(n), gx(n), gy(n), l(n);
   for (std::size_t i = 0; i < n; ++i) v[i] = f(c.P.x[i], c.P.y[i]);
-  const OperatorContext ctx{c.P, c.list, c.pairs};
+  const OperatorContext ctx{c.P, c.pairs};
   const Operators ops(ctx, c.h);
   const ConventionalOperators& conv = ops.conv;
   const QuadraticFitOperators& cq = ops.cq;
@@ -89,7 +89,8 @@ std::pair<Errors, Errors> errors(Cloud& c, F f, Fx fx, Fy fy, L lap) {
   conv.gradient(ctx, v.data(), gx.data(), gy.data());
   for (std::size_t i = 0; i < n; ++i) {
     double s = 0.0;
-    for (std::uint32_t k = c.list.offset[i]; k < c.list.offset[i + 1]; ++k) s += coeff[k] * (v[c.list.index[k]] - v[i]);
+    const NeighbourList& list = c.pairs.neighbours;
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) s += coeff[k] * (v[list.index[k]] - v[i]);
     l[i] = s;
   }
   measure(e_conv);
@@ -124,7 +125,7 @@ TEST(QuadraticFitOperators, DivergenceExactForQuadraticVelocityFields) {
     u[i] = 0.3 + x * x - 2.0 * x * y;  // div = (2x - 2y) + (2y + 3) = 2x + 3
     v[i] = -0.1 + y * y + 3.0 * y;
   }
-  const OperatorContext ctx{c.P, c.list, c.pairs};
+  const OperatorContext ctx{c.P, c.pairs};
   Operators(ctx, c.h).cq.divergence(ctx, u.data(), v.data(), div.data());
   double err = 0.0;
   for (std::size_t i = 0; i < n; ++i)
@@ -140,7 +141,7 @@ TEST(QuadraticFitOperators, SurfaceBandKeepsTheConventionalOperators) {
   const std::size_t n = c.P.size();
   const double dx = c.P.dx;
   for (std::size_t i = 0; i < n; ++i) c.P.free_surface[i] = c.P.y[i] > 1.0 - dx;
-  const OperatorContext ctx{c.P, c.list, c.pairs};
+  const OperatorContext ctx{c.P, c.pairs};
   const Operators ops(ctx, c.h);
   const ConventionalOperators& conv = ops.conv;
   const QuadraticFitOperators& cq = ops.cq;
@@ -161,7 +162,8 @@ TEST(QuadraticFitOperators, SurfaceBandKeepsTheConventionalOperators) {
         EXPECT_NEAR(gx[i], hx[i], 1e-12 * (1.0 + std::abs(hx[i])));
         EXPECT_NEAR(gy[i], hy[i], 1e-12 * (1.0 + std::abs(hy[i])));
         double s = 0.0;
-        for (std::uint32_t k = c.list.offset[i]; k < c.list.offset[i + 1]; ++k) s += coeff[k] * (f[c.list.index[k]] - f[i]);
+        const NeighbourList& list = c.pairs.neighbours;
+        for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) s += coeff[k] * (f[list.index[k]] - f[i]);
         EXPECT_NEAR(l[i], s, 1e-9 * (1.0 + std::abs(s)));
         ++band;
       }

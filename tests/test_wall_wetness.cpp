@@ -34,7 +34,7 @@ namespace {
 struct LatticeTank {
   Scene scene;
   Particles P;
-  NeighbourList list;
+  NeighbourList candidates;
   PairGeometry pairs;
   CubicSpline2D kernel{1.3 * 0.02};
   std::vector<double> wetness;
@@ -60,8 +60,8 @@ LatticeTank make_tank(double slope) {
   t.list_radius = t.kernel.support() + 0.5 * dx;
   t.search = std::make_unique<NeighbourSearch>(t.scene.grid(), t.list_radius);
   t.search->bin(t.P);
-  t.search->build(t.P, t.list_radius, t.list);
-  t.pairs.compute(t.P, t.list, t.kernel);
+  t.search->build(t.P, t.list_radius, t.candidates);
+  t.pairs.compute(t.P, t.candidates, t.kernel);
   compute_wall_wetness(t.P, *t.search, t.scene.wall_mirror_x, t.scene.wall_mirror_y, t.wetness);
   t.lattice_sum = lattice_kernel_sum(t.kernel, dx);
   return t;
@@ -122,7 +122,7 @@ TEST(WallWetness, ContactLineParticlesHaveTheDensityRatioOfTheSurface) {
   LatticeTank t = make_tank(0.0);
   const double dx = t.P.dx;
   const auto top_ratios = [&](const double* wetness) {
-    compute_density_ratio(t.P, t.list, t.pairs, t.kernel, t.lattice_sum, wetness);
+    compute_density_ratio(t.P, t.pairs, t.kernel, t.lattice_sum, wetness);
     std::map<long, std::pair<double, double>> top;  // column -> (y, ratio)
     for (std::size_t i = 0; i < t.P.n_fluid; ++i) {
       const long col = std::lround(t.P.x[i] / dx - 0.5);

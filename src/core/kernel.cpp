@@ -6,7 +6,9 @@
 namespace isph {
 
 CubicSpline2D::CubicSpline2D(double h)
-    : h_(h), inv_h_(1.0 / h), sigma_(10.0 / (7.0 * std::numbers::pi * h * h)) {}
+    : h_(h), inv_h_(1.0 / h), sigma_(10.0 / (7.0 * std::numbers::pi * h * h)),
+      inner2_((2.0 * h * (1.0 - 1e-9)) * (2.0 * h * (1.0 - 1e-9))),
+      outer2_((2.0 * h * (1.0 + 1e-9)) * (2.0 * h * (1.0 + 1e-9))) {}
 
 double lattice_kernel_sum(const CubicSpline2D& kernel, double dx) {
   const int n = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;

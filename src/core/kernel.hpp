@@ -16,6 +16,17 @@ class CubicSpline2D {
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }
 
+  // Whether r lies inside the support, where W(r) > 0 (the test value() makes).
+  bool inside_support(double r) const { return r * inv_h_ < 2.0; }
+  // The same test from r^2, without the square root except within a relative 1e-9 of the
+  // support's edge, where the rounding of sqrt and of r / h could decide it.
+  bool inside_support_squared(double r2) const {
+    // One rarely taken branch (a data-dependent one per pair would be mispredicted).
+    const bool edge = (r2 >= inner2_) & (r2 < outer2_);
+    if (edge) [[unlikely]] return inside_support(std::sqrt(r2));
+    return r2 < inner2_;
+  }
+
   double value(double r) const {
     const double q = r * inv_h_;
     if (q >= 2.0) return 0.0;
@@ -33,8 +44,27 @@ class CubicSpline2D {
     return -sigma_ * 0.75 * t * t * inv_h_ / r;
   }
 
+  // value() and gradient_factor() of r = |(rx[k], ry[k])| for k < m, into w and f (f = 0 at r = 0),
+  // for r inside the support. The same expressions, rounded the same way, written without
+  // branches so that the compiler vectorises the loop.
+  void evaluate_inside_support(const double* rx, const double* ry, std::size_t m, double* w, double* f) const {
+    for (std::size_t k = 0; k < m; ++k) {
+      const double r = std::sqrt(rx[k] * rx[k] + ry[k] * ry[k]);
+      const double q = r * inv_h_;
+      const double t = 2.0 - q;
+      const double w_inner = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+      const double w_outer = sigma_ * 0.25 * t * t * t;
+      const double f_inner = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+      const double f_outer = -sigma_ * 0.75 * t * t * inv_h_ / r;
+      const bool inner = q < 1.0;
+      w[k] = inner ? w_inner : w_outer;
+      f[k] = r > 0.0 ? (inner ? f_inner : f_outer) : 0.0;
+    }
+  }
+
  private:
   double h_, inv_h_, sigma_;
+  double inner2_, outer2_;  // (2h (1 -+ 1e-9))^2
 };
 
 // Sum of W over a perfect square lattice of spacing dx around (and including) a particle:

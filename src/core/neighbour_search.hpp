@@ -12,9 +12,14 @@
 namespace isph {
 
 struct NeighbourList {
-  std::vector<std::uint32_t> offset;  // size n+1; neighbours of i are index[offset[i]..offset[i+1])
+  std::vector<std::uint32_t> offset;  // size n+1; row i starts at index[offset[i]]
   std::vector<std::uint32_t> index;
-  std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+  // Where each row ends: offset[i + 1], or row_end[i] in a list that keeps a part of each row in
+  // place (PairGeometry: the pairs inside the kernel support). Loop over [begin(i), end(i)).
+  std::vector<std::uint32_t> row_end;
+  std::uint32_t begin(std::size_t i) const { return offset[i]; }
+  std::uint32_t end(std::size_t i) const { return row_end.empty() ? offset[i + 1] : row_end[i]; }
+  std::size_t count(std::size_t i) const { return end(i) - begin(i); }
 };
 
 struct GridBounds {

@@ -20,7 +20,7 @@ void ConventionalOperators::laplacian_coefficients(const OperatorContext& ctx, s
   const double eta2 = eta2_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const double r2 = pg.rx[k] * pg.rx[k] + pg.ry[k] * pg.ry[k];
       c[k] = -2.0 * vol * pg.f[k] * r2 / (r2 + eta2);
     }
@@ -36,7 +36,7 @@ void ConventionalOperators::prepare_gradient(const OperatorContext& ctx) {
   for (std::size_t i = 0; i < nf; ++i) {
     // M = sum_j V_j (r_j - r_i) (x) grad_i W_ij = -sum_j V_j F_ij r_ij (x) r_ij
     double mxx = 0.0, mxy = 0.0, myy = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const double a = -vol * pg.f[k];
       mxx += a * pg.rx[k] * pg.rx[k];
       mxy += a * pg.rx[k] * pg.ry[k];
@@ -62,7 +62,7 @@ void ConventionalOperators::gradient(const OperatorContext& ctx, const double* f
   for (std::size_t i = 0; i < nf; ++i) {
     double sx = 0.0, sy = 0.0;
     const double fi = f[i];
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const double d = (f[list.index[k]] - fi) * pg.f[k];
       sx += d * pg.rx[k];
       sy += d * pg.ry[k];
@@ -81,7 +81,7 @@ void ConventionalOperators::divergence(const OperatorContext& ctx, const double*
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     double s = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
       s += pg.f[k] * ((u[j] - u[i]) * pg.rx[k] + (v[j] - v[i]) * pg.ry[k]);
     }
@@ -94,8 +94,8 @@ void ConventionalOperators::pair_weights(const OperatorContext& ctx, std::size_t
   const NeighbourList& list = ctx.list;
   const PairGeometry& pg = ctx.pairs;
   const double vol = ctx.particles.volume();
-  for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-    const std::size_t o = k - list.offset[i];
+  for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+    const std::size_t o = k - list.begin(i);
     const double ax = vol * pg.f[k] * pg.rx[k], ay = vol * pg.f[k] * pg.ry[k];
     gx[o] = l_xx_[i] * ax + l_xy_[i] * ay;
     gy[o] = l_xy_[i] * ax + l_yy_[i] * ay;

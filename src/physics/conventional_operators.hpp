@@ -19,7 +19,10 @@
 
 namespace isph {
 
+// The particles and their interacting pairs; `list` is pairs.neighbours, which the pair arrays
+// are indexed like.
 struct OperatorContext {
+  OperatorContext(const Particles& p, const PairGeometry& g) : particles(p), list(g.neighbours), pairs(g) {}
   const Particles& particles;
   const NeighbourList& list;
   const PairGeometry& pairs;

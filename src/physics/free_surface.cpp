@@ -6,14 +6,15 @@
 
 namespace isph {
 
-void compute_density_ratio(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
+void compute_density_ratio(Particles& particles, const PairGeometry& pairs,
                            const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness) {
+  const NeighbourList& list = pairs.neighbours;
   const std::size_t nf = particles.n_fluid;
   const double w0 = kernel.value(0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     double s = w0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
       s += (wall_wetness && j >= nf) ? pairs.w[k] * wall_wetness[j - nf] : pairs.w[k];
     }
@@ -21,11 +22,11 @@ void compute_density_ratio(Particles& particles, const NeighbourList& list, cons
   }
 }
 
-void FreeSurfaceDetector::detect(Particles& particles, const NeighbourList& list,
-                                 const PairGeometry& pairs, const CubicSpline2D& kernel,
+void FreeSurfaceDetector::detect(Particles& particles, const PairGeometry& pairs, const CubicSpline2D& kernel,
                                  double lattice_sum, const double* wall_wetness) {
   const std::size_t nf = particles.n_fluid;
-  compute_density_ratio(particles, list, pairs, kernel, lattice_sum, wall_wetness);
+  const NeighbourList& list = pairs.neighbours;
+  compute_density_ratio(particles, pairs, kernel, lattice_sum, wall_wetness);
   const double threshold = params_.density_ratio_threshold;
   candidate_.resize(nf);
   // Free-surface particles for the fs_pa test: those of the previous detection, and those whose
@@ -37,7 +38,7 @@ void FreeSurfaceDetector::detect(Particles& particles, const NeighbourList& list
   for (std::size_t i = 0; i < nf; ++i) {
     int n_inside = 0, n_candidates = 0;
     unsigned axis_quadrants = 0, diagonal_quadrants = 0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       if (pairs.w[k] <= 0.0) continue;
       const std::uint32_t j = list.index[k];
       if (wall_wetness && j >= nf && wall_wetness[j - nf] < 0.5) continue;  // a dry wall particle
@@ -107,38 +108,79 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   for (std::size_t s = 0; s < surface_.size(); ++s) sorted_[cell_fill_[cell_of_[s]]++] = surface_[s];
   const std::vector<std::uint32_t>& sorted = sorted_;
 
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nf; ++i) {
-    if (particles.free_surface[i]) continue;
-    const double px = particles.x[i], py = particles.y[i];
+  // Calls f(j) for the surface particles ring of cells by ring of cells around (px, py)'s cell,
+  // until beyond(d) says that a ring whose points are all at least d away is out of reach.
+  auto walk_rings = [&](double px, double py, auto&& beyond, auto&& f) {
     const int cx = cx_of(px), cy = cy_of(py);
-    double best = std::numeric_limits<double>::max();
-    std::uint32_t best_j = 0;
     const int max_ring = std::max(nx, ny);
     for (int ring = 0; ring <= max_ring; ++ring) {
-      // Every point in ring `ring` is at least (ring - 1) cells away.
-      const double reach = (ring - 1) * cell;
-      if (ring > 0 && reach > 0.0 && reach * reach > best) break;
+      if (ring > 0 && beyond((ring - 1) * cell)) break;
       for (int b = cy - ring; b <= cy + ring; ++b) {
         if (b < 0 || b >= ny) continue;
         const bool edge_row = (b == cy - ring || b == cy + ring);
         for (int a = cx - ring; a <= cx + ring; a += (edge_row ? 1 : 2 * ring)) {
-          if (a >= 0 && a < nx) {
-            const std::size_t c = std::size_t(b) * nx + a;
-            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-              const std::uint32_t j = sorted[k];
-              const double dx = particles.x[j] - px, dy = particles.y[j] - py;
-              const double d2 = dx * dx + dy * dy;
-              if (d2 < best || (d2 == best && j < best_j)) { best = d2; best_j = j; }
-            }
-          }
-          if (ring == 0) break;
+          if (a < 0 || a >= nx) continue;
+          const std::size_t c = std::size_t(b) * nx + a;
+          for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) f(sorted[k]);
         }
       }
     }
-    const double z = particles.y[best_j] - py;
-    particles.p_s[i] = rho * g * std::max(z, 0.0);
-    surface_distance_[i] = std::sqrt(best);
+  };
+  // The distance squared from (px, py) to its nearest surface particle.
+  auto nearest_squared = [&](double px, double py) {
+    double best = std::numeric_limits<double>::max();
+    walk_rings(px, py, [&](double ring_distance) { return ring_distance > 0.0 && ring_distance * ring_distance > best; }, [&](std::uint32_t j) {
+      const double dx = particles.x[j] - px, dy = particles.y[j] - py;
+      best = std::min(best, dx * dx + dy * dy);
+    });
+    return best;
+  };
+
+  // The particles below the surface by cell: a cell's candidates are found once for all of them.
+  // A particle lies within half a cell diagonal of its cell's centre, so its nearest surface
+  // particle lies within d + one diagonal of the centre, d the centre's nearest distance; the
+  // nearest among those candidates (ties to the lowest index) is the nearest of all.
+  const std::size_t cells = std::size_t(nx) * ny;
+  query_start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < nf; ++i)
+    if (!particles.free_surface[i]) ++query_start_[std::size_t(cy_of(particles.y[i])) * nx + cx_of(particles.x[i]) + 1];
+  for (std::size_t c = 1; c <= cells; ++c) query_start_[c] += query_start_[c - 1];
+  cell_fill_.assign(query_start_.begin(), query_start_.end() - 1);
+  query_sorted_.resize(query_start_[cells]);
+  for (std::size_t i = 0; i < nf; ++i)
+    if (!particles.free_surface[i])
+      query_sorted_[cell_fill_[std::size_t(cy_of(particles.y[i])) * nx + cx_of(particles.x[i])]++] = std::uint32_t(i);
+
+  const double diagonal = cell * std::sqrt(2.0);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> near;
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (query_start_[c] == query_start_[c + 1]) continue;
+      const double ccx = xmin + (double(c % nx) + 0.5) * cell, ccy = ymin + (double(c / nx) + 0.5) * cell;
+      const double d = std::sqrt(nearest_squared(ccx, ccy));
+      const double radius = (d + diagonal) * (1.0 + 1e-9) + 1e-9 * cell;  // margin for rounding
+      near.clear();
+      walk_rings(ccx, ccy, [&](double ring_distance) { return ring_distance > radius; }, [&](std::uint32_t j) {
+        const double dx = particles.x[j] - ccx, dy = particles.y[j] - ccy;
+        if (dx * dx + dy * dy <= radius * radius) near.push_back(j);
+      });
+      for (std::uint32_t q = query_start_[c]; q < query_start_[c + 1]; ++q) {
+        const std::uint32_t i = query_sorted_[q];
+        const double px = particles.x[i], py = particles.y[i];
+        double best = std::numeric_limits<double>::max();
+        std::uint32_t best_j = 0;
+        for (std::uint32_t j : near) {
+          const double dx = particles.x[j] - px, dy = particles.y[j] - py;
+          const double d2 = dx * dx + dy * dy;
+          if (d2 < best || (d2 == best && j < best_j)) { best = d2; best_j = j; }
+        }
+        const double z = particles.y[best_j] - py;
+        particles.p_s[i] = rho * g * std::max(z, 0.0);
+        surface_distance_[i] = std::sqrt(best);
+      }
+    }
   }
 }
 

@@ -32,7 +32,7 @@ class FreeSurfaceDetector {
   // lattice_sum is the full-neighbourhood kernel sum (lattice_kernel_sum). wall_wetness (per
   // wall particle, physics/wall_wetness.hpp; null: all wet) weighs the wall particles in the
   // density ratio, and only wall particles at least half wet fill a quadrant.
-  void detect(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
+  void detect(Particles& particles, const PairGeometry& pairs,
               const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness = nullptr);
 
  private:
@@ -41,7 +41,7 @@ class FreeSurfaceDetector {
 };
 
 // Computes density ratios only (used where the free surface is not re-detected).
-void compute_density_ratio(Particles& particles, const NeighbourList& list, const PairGeometry& pairs,
+void compute_density_ratio(Particles& particles, const PairGeometry& pairs,
                            const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness = nullptr);
 
 // p_s = rho * g * z on fluid particles (0 on free-surface and wall particles), with g = -gravity_y.
@@ -55,6 +55,7 @@ class HydrostaticReference {
  private:
   std::vector<std::uint32_t> surface_, cell_start_, cell_fill_;
   std::vector<std::uint32_t> cell_of_, sorted_;
+  std::vector<std::uint32_t> query_start_, query_sorted_;  // particles below the surface, by cell
   std::vector<double> surface_distance_;
 };
 

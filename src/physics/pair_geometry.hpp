@@ -1,7 +1,11 @@
 #pragma once
-// Kernel data of every candidate pair at the current positions: r_ij = r_i - r_j, W(r_ij) and the
-// gradient factor F(r_ij) (grad_i W_ij = F r_ij). Pairs farther apart than the kernel support get
-// W = F = 0, so candidate lists built with a skin stay valid for a few steps.
+// The interacting pairs at the current positions and their kernel data. From the candidate list
+// (built with a skin, so that it stays valid for a few steps) compute() keeps, in each row, the
+// candidates inside the kernel support, in their order and moved to the front of the row's slots
+// (`neighbours`: rows start where the candidates' rows do and end at row_end), and for each pair
+// r_ij = r_i - r_j, W(r_ij) > 0 and the gradient factor F(r_ij) (grad_i W_ij = F r_ij). Every
+// operator loops over `neighbours` and indexes the pair arrays like it: the candidates outside
+// the support, about a third with the skin of dx/2, would only add zeros.
 #include <vector>
 
 #include "core/kernel.hpp"
@@ -11,9 +15,10 @@
 namespace isph {
 
 struct PairGeometry {
-  std::vector<double> rx, ry, w, f;  // indexed like NeighbourList::index
+  NeighbourList neighbours;          // pairs with W > 0
+  std::vector<double> rx, ry, w, f;  // indexed like neighbours.index
 
-  void compute(const Particles& particles, const NeighbourList& list, const CubicSpline2D& kernel);
+  void compute(const Particles& particles, const NeighbourList& candidates, const CubicSpline2D& kernel);
 };
 
 }  // namespace isph

@@ -35,7 +35,7 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
   using Vec = Eigen::Matrix<double, N, 1>;
   Eigen::Matrix<double, N, N> a = Eigen::Matrix<double, N, N>::Zero();
   int count = 0;
-  for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+  for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
     if (pg.w[k] <= 0.0) continue;
     const Vec p = basis<N>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
     a.noalias() += pg.w[k] * p * p.transpose();
@@ -53,15 +53,15 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
   if (lap) zl = ldlt.solve(Vec::Unit(2) + Vec::Unit(4)) / (h * h);
   if (lap) {  // a row far from an M-matrix lets the PPE amplify particle noise
     double positive = 0.0, negative = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       if (pg.w[k] <= 0.0) continue;
       const double c = zl.dot(basis<N>(-pg.rx[k] / h, -pg.ry[k] / h)) * pg.w[k];
       (c > 0.0 ? positive : negative) += std::abs(c);
     }
     if (negative > kMaxNegativeWeightRatio * positive) return false;
   }
-  for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-    const std::size_t o = k - list.offset[i];
+  for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+    const std::size_t o = k - list.begin(i);
     if (pg.w[k] <= 0.0) {
       if (gx) gx[o] = gy[o] = 0.0;
       if (lap) lap[o] = 0.0;
@@ -87,7 +87,7 @@ void QuadraticFitOperators::mark_surface_band(const OperatorContext& ctx) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
       if (band_[i]) continue;
-      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::uint32_t j = list.index[k];
         if (pg.w[k] > 0.0 && j < nf && band_[j]) { next_band_[i] = 1; break; }
       }
@@ -113,7 +113,7 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
   std::size_t fallbacks = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : fallbacks)
   for (std::size_t i = 0; i < nf; ++i) {
-    const std::uint32_t b = list.offset[i], e = list.offset[i + 1];
+    const std::uint32_t b = list.begin(i), e = list.end(i);
     double* gx = gx_.data() + b;
     double* gy = gy_.data() + b;
     double* lap = lap_.data() + b;
@@ -136,7 +136,7 @@ void QuadraticFitOperators::gradient(const OperatorContext& ctx, const double* f
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < ctx.particles.n_fluid; ++i) {
     double sx = 0.0, sy = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const double d = f[list.index[k]] - f[i];
       sx += gx_[k] * d;
       sy += gy_[k] * d;
@@ -151,7 +151,7 @@ void QuadraticFitOperators::divergence(const OperatorContext& ctx, const double*
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < ctx.particles.n_fluid; ++i) {
     double s = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
       s += dx_[k] * (u[j] - u[i]) + dy_[k] * (v[j] - v[i]);
     }
@@ -164,7 +164,7 @@ void QuadraticFitOperators::laplacian(const OperatorContext& ctx, const double* 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < ctx.particles.n_fluid; ++i) {
     double s = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) s += lap_[k] * (f[list.index[k]] - f[i]);
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) s += lap_[k] * (f[list.index[k]] - f[i]);
     lap[i] = s;
   }
 }

@@ -8,7 +8,8 @@ namespace isph {
 ParticleShifting::ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx)
     : params_(params), h_(kernel.h()), w_dx_(kernel.value(dx)) {}
 
-void ParticleShifting::apply(Particles& P, const NeighbourList& list, const PairGeometry& pg, double dt) {
+void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
+  const NeighbourList& list = pg.neighbours;
   if (!params_.enabled) return;
   const std::size_t nf = P.n_fluid;
   sx_.resize(nf); sy_.resize(nf);
@@ -26,7 +27,7 @@ void ParticleShifting::apply(Particles& P, const NeighbourList& list, const Pair
     if (P.free_surface[i] && !params_.free_surface) continue;
     double cx = 0.0, cy = 0.0, nx = 0.0, ny = 0.0;
     bool near = false;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       if (pg.w[k] <= 0.0) continue;
       const std::uint32_t j = list.index[k];
       if (j < nf && P.free_surface[j]) near = true;

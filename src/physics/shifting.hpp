@@ -46,7 +46,7 @@ class ParticleShifting {
   ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx);
 
   // Shifts fluid particles of ctx.particles (positions and velocities are modified in place).
-  void apply(Particles& particles, const NeighbourList& list, const PairGeometry& pairs, double dt);
+  void apply(Particles& particles, const PairGeometry& pairs, double dt);
 
  private:
   ShiftingParameters params_;

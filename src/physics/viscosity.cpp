@@ -32,7 +32,7 @@ void ViscousAcceleration::compute(const OperatorContext& ctx, const Conventional
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     double su = 0.0, sv = 0.0;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
       const double nu_ij = nu + 0.5 * (nu_t_[i] + (j < nf ? nu_t_[j] : nu_t_[i]));
       su += nu_ij * c[k] * (P.u[j] - P.u[i]);

@@ -7,7 +7,7 @@ namespace isph {
 
 void PpeSystem::assemble(const PpeInputs& in) {
   const Particles& P = in.particles;
-  const NeighbourList& list = in.list;
+  const NeighbourList& list = in.pairs.neighbours;
   const PairGeometry& pg = in.pairs;
   const std::size_t n = P.size(), nf = P.n_fluid;
   const double rho0 = P.density;
@@ -22,7 +22,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
       active = !P.free_surface[i];
     } else {
       double s = 0.0;
-      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) s += pg.w[k];
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) s += pg.w[k];
       wall_weight_sum_[i] = s;
       active = s > 0.0;
     }
@@ -41,7 +41,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
     std::uint32_t len = 1;
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k)
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
       if (pg.w[k] > 0.0 && row_of_[list.index[k]] != no_row) ++len;
     a_.row_start[r + 1] = len;
   }
@@ -60,7 +60,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
     col[0] = static_cast<std::uint32_t>(r);
     double diag = 0.0, rhs = 0.0;
     if (i < nf) {
-      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         if (pg.w[k] <= 0.0) continue;
         const double c = in.laplacian[k];
         diag += c;
@@ -75,7 +75,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
       const double inv_s = 1.0 / wall_weight_sum_[i];
       const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];
       diag = 1.0;
-      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         if (pg.w[k] <= 0.0) continue;
         const double w = pg.w[k] * inv_s;
         rhs += rho0 * w * (gx * pg.rx[k] + gy * pg.ry[k]);

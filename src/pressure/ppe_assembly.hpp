@@ -26,8 +26,7 @@ namespace isph {
 
 struct PpeInputs {
   const Particles& particles;  // free_surface and density_ratio valid at the current positions
-  const NeighbourList& list;
-  const PairGeometry& pairs;
+  const PairGeometry& pairs;           // the interacting pairs (pairs.neighbours)
   const std::vector<double>& laplacian;  // per-pair Laplacian coefficients c_ij
   const double* divergence;              // div u* on fluid particles
   double dt;

@@ -62,7 +62,7 @@ Simulation::Simulation(const CaseConfig& config)
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
-  detector_.detect(particles_, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
+  detector_.detect(particles_, pairs_, kernel_, lattice_sum_, wall_wetness());
   hydrostatic_.compute(particles_, gravity_y_);
   for (std::size_t i = 0; i < particles_.n_fluid; ++i) particles_.p[i] = particles_.p_s[i];
 }
@@ -100,7 +100,7 @@ void Simulation::ensure_neighbours(bool allow_reorder) {
     clock_.last_reorder_step = clock_.step;
     search_.bin(particles_);
   }
-  search_.build(particles_, kernel_.support() + skin_, list_);
+  search_.build(particles_, kernel_.support() + skin_, candidates_);
   x_build_ = P.x;
   y_build_ = P.y;
   force_rebuild_ = false;
@@ -111,7 +111,7 @@ void Simulation::compute_pairs(bool allow_reorder) {
   ensure_neighbours(allow_reorder);
   timings_.neighbours += seconds_since(t0);
   t0 = clock_type::now();
-  pairs_.compute(particles_, list_, kernel_);
+  pairs_.compute(particles_, candidates_, kernel_);
   timings_.operators += seconds_since(t0);
 }
 
@@ -131,7 +131,7 @@ void Simulation::restore(const Particles& particles, const SimulationClock& cloc
   at_build.x = built.x;
   at_build.y = built.y;
   search_.bin(at_build);
-  search_.build(at_build, kernel_.support() + skin_, list_);
+  search_.build(at_build, kernel_.support() + skin_, candidates_);
   x_build_ = built.x;
   y_build_ = built.y;
 }
@@ -142,7 +142,7 @@ StepReport Simulation::step() {
   const double dt = dt_, gy = gravity_y_;
   StepReport report;
   for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_, &lu_, &lv_, &div_, &gx_, &gy_}) a->resize(n);
-  const OperatorContext ctx{P, list_, pairs_};
+  const OperatorContext ctx{P, pairs_};
 
   // 1. Predictor at r_n.
   compute_pairs(true);
@@ -179,7 +179,7 @@ StepReport Simulation::step() {
   // 2. Pressure at r*.
   compute_pairs(false);
   t0 = clock_type::now();
-  detector_.detect(P, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
+  detector_.detect(P, pairs_, kernel_, lattice_sum_, wall_wetness());
   hydrostatic_.compute(P, gy);
   ops_.laplacian_coefficients(ctx, lap_);
   ops_.prepare_gradient(ctx);
@@ -192,7 +192,7 @@ StepReport Simulation::step() {
   }
   timings_.operators += seconds_since(t0);
   const std::vector<double>& laplacian = cq_scheme_ ? cq_.laplacian_coefficients() : lap_;
-  PpeInputs in{P, list_, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
+  PpeInputs in{P, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
   if (config_.surface_density_reference) {
     fill_density_reference();
     in.density_reference = density_reference_.data();
@@ -220,8 +220,8 @@ StepReport Simulation::step() {
   // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
   compute_pairs(false);
   t0 = clock_type::now();
-  compute_density_ratio(P, list_, pairs_, kernel_, lattice_sum_, wall_wetness());
-  shifting_.apply(P, list_, pairs_, dt);
+  compute_density_ratio(P, pairs_, kernel_, lattice_sum_, wall_wetness());
+  shifting_.apply(P, pairs_, dt);
   // Last, so that no later position change can move a particle into a wall.
   const BodyStates bodies = motions_.at(static_cast<double>(clock_.step + 1) * dt);
   const WallContactReport contact = enforce_wall_contact(P, scene_.solids, bodies);
@@ -334,9 +334,9 @@ void Simulation::measure_persistence(StepReport& report) const {
     if (P.free_surface[i]) continue;
     const double d = P.p[i] - p_previous_[i], q = P.p[i] - P.p_s[i];
     bool near_surface = false, near_wall = false;
-    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
-      if (pairs_.w[k] <= 0.0) continue;
-      const std::uint32_t j = list_.index[k];
+    const NeighbourList& list = pairs_.neighbours;
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+      const std::uint32_t j = list.index[k];
       if (j >= nf) near_wall = true;
       else if (P.free_surface[j]) near_surface = true;
     }

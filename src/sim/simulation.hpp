@@ -161,7 +161,7 @@ class Simulation {
   double dt_, gravity_y_, lattice_sum_, skin_;
   TruncatedLatticeTable rest_density_;  // the density ratio at rest against the depth below the surface
   NeighbourSearch search_;
-  NeighbourList list_;
+  NeighbourList candidates_;
   PairGeometry pairs_;
   ConventionalOperators ops_;
   QuadraticFitOperators cq_;
