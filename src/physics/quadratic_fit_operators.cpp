@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace isph {
 namespace {
@@ -33,12 +34,19 @@ template <int N>
 bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, double* gx, double* gy,
                 double* lap) {
   using Vec = Eigen::Matrix<double, N, 1>;
+  // The basis at each pair, computed once for the three passes below.
+  thread_local std::vector<Vec, Eigen::aligned_allocator<Vec>> basis_at;
+  const std::uint32_t b = list.begin(i), e = list.end(i);
+  basis_at.resize(e - b);
   Eigen::Matrix<double, N, N> a = Eigen::Matrix<double, N, N>::Zero();
   int count = 0;
-  for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+  for (std::uint32_t k = b; k < e; ++k) {
     if (pg.w[k] <= 0.0) continue;
-    const Vec p = basis<N>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
-    a.noalias() += pg.w[k] * p * p.transpose();
+    const Vec& p = basis_at[k - b] = basis<N>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
+    const Vec wp = pg.w[k] * p;
+    // a += w p p^T, its lower triangle only: the LDLT below reads nothing else.
+    for (int c = 0; c < N; ++c)
+      for (int r = c; r < N; ++r) a(r, c) += wp(r) * p(c);
     ++count;
   }
   if (count < N + N / 3 + 1) return false;  // 7 for the quadratic fit, 13 for the cubic
@@ -53,21 +61,21 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
   if (lap) zl = ldlt.solve(Vec::Unit(2) + Vec::Unit(4)) / (h * h);
   if (lap) {  // a row far from an M-matrix lets the PPE amplify particle noise
     double positive = 0.0, negative = 0.0;
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+    for (std::uint32_t k = b; k < e; ++k) {
       if (pg.w[k] <= 0.0) continue;
-      const double c = zl.dot(basis<N>(-pg.rx[k] / h, -pg.ry[k] / h)) * pg.w[k];
+      const double c = zl.dot(basis_at[k - b]) * pg.w[k];
       (c > 0.0 ? positive : negative) += std::abs(c);
     }
     if (negative > kMaxNegativeWeightRatio * positive) return false;
   }
-  for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-    const std::size_t o = k - list.begin(i);
+  for (std::uint32_t k = b; k < e; ++k) {
+    const std::size_t o = k - b;
     if (pg.w[k] <= 0.0) {
       if (gx) gx[o] = gy[o] = 0.0;
       if (lap) lap[o] = 0.0;
       continue;
     }
-    const Vec p = basis<N>(-pg.rx[k] / h, -pg.ry[k] / h) * pg.w[k];
+    const Vec p = basis_at[o] * pg.w[k];
     if (gx) { gx[o] = zx.dot(p); gy[o] = zy.dot(p); }
     if (lap) lap[o] = zl.dot(p);
   }
@@ -102,11 +110,10 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
   const NeighbourList& list = ctx.list;
   const PairGeometry& pg = ctx.pairs;
   const std::size_t nf = P.n_fluid, pairs = list.index.size();
-  gx_.assign(pairs, 0.0);
-  gy_.assign(pairs, 0.0);
-  dx_.assign(pairs, 0.0);
-  dy_.assign(pairs, 0.0);
-  lap_.assign(pairs, 0.0);
+  // Grown, never cleared: every fluid row's pairs are written below, and nothing reads the
+  // wall rows' slots or those past a row's end.
+  for (auto* a : {&gx_, &gy_, &dx_, &dy_, &lap_})
+    if (a->size() < pairs) a->resize(pairs);
   fit_.assign(nf, Fit::second_order);
   mark_surface_band(ctx);
   const double h = h_;
