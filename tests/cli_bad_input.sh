@@ -34,6 +34,8 @@ expect resume_without_checkpoint "holds no run to resume" "$base" --resume
 expect negative_checkpoint_wall_interval "time.checkpoint_wall_interval: must not be negative" "$base" --set time.checkpoint_wall_interval=-1
 expect both_checkpoint_intervals "applies only where time.checkpoint_interval is left out" "$base" --set time.checkpoint_interval=0.1 --set time.checkpoint_wall_interval=60
 expect unknown_pressure_mode "unknown pressure mode 'magic'" "$base" --set solver.pressure=magic
+expect unknown_dry_walls "solver.dry_walls: unknown value 'wet'" "$base" --set solver.dry_walls=wet
+expect boolean_dry_walls "solver.dry_walls: must be a string" "$base" --set solver.dry_walls=true
 expect gnn_without_model "needs a model file" "$base" --set solver.pressure=hybrid
 expect missing_model "$work/no_such_model.h5: no such file" "$base" --set solver.pressure=gnn --set solver.model="$work/no_such_model.h5"
 expect negative_gnn_start "solver.gnn_start: must not be negative" "$base" --set solver.pressure=gnn --set solver.model=m.h5 --set solver.gnn_start=-1

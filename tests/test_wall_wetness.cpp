@@ -8,7 +8,7 @@
 //  - under a flat surface the top particle next to a wall has the density ratio of the top
 //    particles away from the walls, to round-off: the wet wall particles continue the lattice,
 //    and nothing stands above the surface. Counting the dry wall particles as fluid
-//    (solver.dry_walls = false) lifts it by 0.054; on the paper's sloshing settings, where the
+//    (solver.dry_walls = "off") lifts it by 0.054; on the paper's sloshing settings, where the
 //    surface falls towards the wall, it reached the detection's 0.9 and the flag flickered.
 #include <gtest/gtest.h>
 

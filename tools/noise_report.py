@@ -40,7 +40,7 @@ ROOT = os.path.dirname(HERE)
 CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
                "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false",
-               "--set", "solver.dry_walls=false"],
+               "--set", "solver.dry_walls=\"off\""],
     "after": [],
 }
 SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}
@@ -132,7 +132,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--fine", action="store_true")
     ap.add_argument("--set", action="append", default=[], dest="sets", metavar="KEY=VALUE",
-                    help="a case-file value for the after runs (repeatable), e.g. solver.dry_walls=true")
+                    help="a case-file value for the after runs (repeatable), e.g. solver.dry_walls=\"all\"")
     a = ap.parse_args()
     if not os.path.isfile(a.isph):
         sys.exit(f"error: {a.isph}: no such program (scripts/build.sh builds it)")

@@ -175,6 +175,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (c.scheme != "conventional" && c.scheme != "cq")
     r.fail("solver.scheme", r.where(root, "solver.scheme"),
            fmt::format("unknown scheme '{}' (expected \"conventional\" or \"cq\")", c.scheme));
+  if (c.dry_walls != "off" && c.dry_walls != "detection" && c.dry_walls != "all")
+    r.fail("solver.dry_walls", r.where(root, "solver.dry_walls"),
+           fmt::format("unknown value '{}' (expected \"off\", \"detection\" or \"all\")", c.dry_walls));
   if (c.uses_gnn() && c.model.empty())
     r.fail("solver.model", r.where(root, "solver.pressure"),
            fmt::format("pressure = \"{}\" needs a model file: set solver.model = \"PATH.h5\"", to_string(c.pressure)));

@@ -112,11 +112,11 @@ struct CaseConfig {
   // distance from the free surface has at rest (the kernel sum of a lattice cut by a flat
   // surface), instead of against 1; false: against 1 everywhere.
   bool surface_density_reference = true;
-  // Wall particles above the free surface (no fluid at their mirror image) are left out of the
-  // density ratio and the free-surface detection (physics/wall_wetness.hpp); false: every wall
-  // particle counts as fluid. Off by default: it lets the sloshing run on the paper's settings,
-  // but raises the sloshing's noise at the case settings (README, "Clean pressure").
-  bool dry_walls = false;
+  // Wall particles above the free surface (no fluid at their mirror image, physics/wall_wetness.hpp):
+  // "off", every wall particle counts as fluid; "detection", the dry ones are left out of the
+  // free-surface detection (its density test and its quadrants); "all", out of the density ratio
+  // of the PPE source too (README, "Clean pressure").
+  std::string dry_walls = "off";
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;

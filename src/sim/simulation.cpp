@@ -62,7 +62,7 @@ Simulation::Simulation(const CaseConfig& config)
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
-  detector_.detect(particles_, pairs_, kernel_, lattice_sum_, wall_wetness());
+  detect_free_surface();
   hydrostatic_.compute(particles_, gravity_y_);
   for (std::size_t i = 0; i < particles_.n_fluid; ++i) particles_.p[i] = particles_.p_s[i];
 }
@@ -179,7 +179,7 @@ StepReport Simulation::step() {
   // 2. Pressure at r*.
   compute_pairs(false);
   t0 = clock_type::now();
-  detector_.detect(P, pairs_, kernel_, lattice_sum_, wall_wetness());
+  detect_free_surface();
   hydrostatic_.compute(P, gy);
   ops_.laplacian_coefficients(ctx, lap_);
   ops_.prepare_gradient(ctx);
@@ -220,7 +220,7 @@ StepReport Simulation::step() {
   // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
   compute_pairs(false);
   t0 = clock_type::now();
-  compute_density_ratio(P, pairs_, kernel_, lattice_sum_, wall_wetness());
+  compute_density_ratio(P, pairs_, kernel_, lattice_sum_, config_.dry_walls == "all" ? wall_wetness() : nullptr);
   shifting_.apply(P, pairs_, dt);
   // Last, so that no later position change can move a particle into a wall.
   const BodyStates bodies = motions_.at(static_cast<double>(clock_.step + 1) * dt);
@@ -239,8 +239,14 @@ StepReport Simulation::step() {
   return report;
 }
 
+void Simulation::detect_free_surface() {
+  detector_.detect(particles_, pairs_, kernel_, lattice_sum_, wall_wetness());
+  // The source's density error counts every wall particle unless dry_walls = "all".
+  if (config_.dry_walls == "detection") compute_density_ratio(particles_, pairs_, kernel_, lattice_sum_, nullptr);
+}
+
 const double* Simulation::wall_wetness() {
-  if (!config_.dry_walls) return nullptr;
+  if (config_.dry_walls == "off") return nullptr;
   compute_wall_wetness(particles_, search_, scene_.wall_mirror_x, scene_.wall_mirror_y, wall_wetness_);
   return wall_wetness_.data();
 }

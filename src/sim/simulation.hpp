@@ -150,6 +150,9 @@ class Simulation {
   // The wall particles' wetness at the current positions, for the density ratio and the
   // free-surface detection (null when solver.dry_walls is off; physics/wall_wetness.hpp).
   const double* wall_wetness();
+  // Free surface and density ratios at the current pairs, with the dry wall particles left out
+  // as solver.dry_walls says.
+  void detect_free_surface();
   // The pressure at r* by the configured mode; fills the report's PPE and pressure fields.
   void solve_pressure(const PpeInputs& in, StepReport& report);
 
