@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -12,7 +13,11 @@
 #include "sim/simulation.hpp"
 
 int main(int argc, char** argv) {
-  const int steps = argc > 1 ? std::atoi(argv[1]) : 400;
+  int steps = 400;
+  if (argc > 2 || (argc == 2 && (steps = std::atoi(argv[1])) < 1)) {
+    std::fprintf(stderr, "usage: isph_bench_step [STEPS]   (STEPS >= 1 steps from the start; default 400)\n");
+    return 2;
+  }
   fmt::print("Lobovsky H = 300 mm dam break, first {} steps, {} OpenMP threads\n", steps, omp_get_max_threads());
   fmt::print("{:>6} {:>12} {:>16} {:>8} {:>9} | ms per step: {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} | {:>12}\n",
              "H/dx", "scheme", "solver", "n_fluid", "ppe_iter", "neighbours", "operators", "assembly", "solve", "rest", "total",
