@@ -25,31 +25,46 @@ Eigen::Matrix<double, N, 1> basis(double x, double y) {
   return p;
 }
 
-// Weighted least-squares fit with N unknowns at particle i. The weight of pair k in derivative m
-// is (A^-1 p_k w_k)_m = (A^-1 e_m) . p_k w_k (A is symmetric), so one solve per derivative wanted
-// gives all its pair weights. Writes the gradient (if gx) and the Laplacian (if lap) weights;
-// false, writing nothing, if the neighbourhood does not determine the N unknowns or if the
-// Laplacian's negative pair weights sum to more than kMaxNegativeWeightRatio of its positive ones.
-template <int N>
-bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, double* gx, double* gy,
-                double* lap) {
-  using Vec = Eigen::Matrix<double, N, 1>;
-  // The basis at each pair, computed once for the three passes below.
-  thread_local std::vector<Vec, Eigen::aligned_allocator<Vec>> basis_at;
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+
+// What both fits of particle i need: the cubic basis at each pair (the quadratic basis is its
+// first five entries) and the lower triangle of sum_k w_k p_k p_k^T (the quadratic fit's moments
+// are its top-left 5 x 5 block), summed in the pairs' order.
+struct RowMoments {
+  std::vector<Vec9, Eigen::aligned_allocator<Vec9>> basis;  // per pair of the row
+  Eigen::Matrix<double, 9, 9> a;
+  int count = 0;  // pairs with W > 0
+};
+
+void row_moments(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, RowMoments& m) {
   const std::uint32_t b = list.begin(i), e = list.end(i);
-  basis_at.resize(e - b);
-  Eigen::Matrix<double, N, N> a = Eigen::Matrix<double, N, N>::Zero();
-  int count = 0;
+  m.basis.resize(e - b);
+  m.a.setZero();
+  m.count = 0;
   for (std::uint32_t k = b; k < e; ++k) {
     if (pg.w[k] <= 0.0) continue;
-    const Vec& p = basis_at[k - b] = basis<N>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
-    const Vec wp = pg.w[k] * p;
-    // a += w p p^T, its lower triangle only: the LDLT below reads nothing else.
-    for (int c = 0; c < N; ++c)
-      for (int r = c; r < N; ++r) a(r, c) += wp(r) * p(c);
-    ++count;
+    const Vec9& p = m.basis[k - b] = basis<9>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
+    const Vec9 wp = pg.w[k] * p;
+    // a += w p p^T, its lower triangle only: the LDLT reads nothing else.
+    for (int c = 0; c < 9; ++c)
+      for (int r = c; r < 9; ++r) m.a(r, c) += wp(r) * p(c);
+    ++m.count;
   }
-  if (count < N + N / 3 + 1) return false;  // 7 for the quadratic fit, 13 for the cubic
+}
+
+// Weighted least-squares fit with N unknowns at particle i, from its row moments. The weight of
+// pair k in derivative m is (A^-1 p_k w_k)_m = (A^-1 e_m) . p_k w_k (A is symmetric), so one solve
+// per derivative wanted gives all its pair weights. Writes the gradient (if gx) and the Laplacian
+// (if lap) weights; false, writing nothing, if the neighbourhood does not determine the N unknowns
+// or if the Laplacian's negative pair weights sum to more than kMaxNegativeWeightRatio of its
+// positive ones.
+template <int N>
+bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, const RowMoments& m,
+                double* gx, double* gy, double* lap) {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  const std::uint32_t b = list.begin(i), e = list.end(i);
+  if (m.count < N + N / 3 + 1) return false;  // 7 for the quadratic fit, 13 for the cubic
+  const Eigen::Matrix<double, N, N> a = m.a.template topLeftCorner<N, N>();
   const Eigen::LDLT<Eigen::Matrix<double, N, N>> ldlt(a);
   const auto d = ldlt.vectorD().cwiseAbs();
   if (ldlt.info() != Eigen::Success || !(d.minCoeff() > kMinPivotRatio * d.maxCoeff())) return false;
@@ -63,7 +78,8 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
     double positive = 0.0, negative = 0.0;
     for (std::uint32_t k = b; k < e; ++k) {
       if (pg.w[k] <= 0.0) continue;
-      const double c = zl.dot(basis_at[k - b]) * pg.w[k];
+      const Vec p = m.basis[k - b].template head<N>();
+      const double c = zl.dot(p) * pg.w[k];
       (c > 0.0 ? positive : negative) += std::abs(c);
     }
     if (negative > kMaxNegativeWeightRatio * positive) return false;
@@ -75,7 +91,7 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
       if (lap) lap[o] = 0.0;
       continue;
     }
-    const Vec p = basis_at[o] * pg.w[k];
+    const Vec p = Vec(m.basis[o].template head<N>()) * pg.w[k];
     if (gx) { gx[o] = zx.dot(p); gy[o] = zy.dot(p); }
     if (lap) lap[o] = zl.dot(p);
   }
@@ -124,8 +140,10 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
     double* gx = gx_.data() + b;
     double* gy = gy_.data() + b;
     double* lap = lap_.data() + b;
-    if (!band_[i] && taylor_fit<5>(list, pg, i, h, gx, gy, lap)) {
-      taylor_fit<9>(list, pg, i, h, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
+    thread_local RowMoments moments;
+    if (!band_[i]) row_moments(list, pg, i, h, moments);
+    if (!band_[i] && taylor_fit<5>(list, pg, i, h, moments, gx, gy, lap)) {
+      taylor_fit<9>(list, pg, i, h, moments, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
       std::copy(gx, gx + (e - b), dx_.data() + b);
       std::copy(gy, gy + (e - b), dy_.data() + b);
       continue;
