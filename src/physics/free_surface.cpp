@@ -39,7 +39,6 @@ void FreeSurfaceDetector::detect(Particles& particles, const PairGeometry& pairs
     int n_inside = 0, n_candidates = 0;
     unsigned axis_quadrants = 0, diagonal_quadrants = 0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      if (pairs.w[k] <= 0.0) continue;
       const std::uint32_t j = list.index[k];
       if (wall_wetness && j >= nf && wall_wetness[j - nf] < 0.5) continue;  // a dry wall particle
       ++n_inside;
@@ -95,11 +94,12 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   const int ny = std::max(1, int((ymax - ymin) / cell) + 1);
   auto cx_of = [&](double px) { return std::clamp(int((px - xmin) / cell), 0, nx - 1); };
   auto cy_of = [&](double py) { return std::clamp(int((py - ymin) / cell), 0, ny - 1); };
+  auto cell_of = [&](std::size_t i) { return std::size_t(cy_of(particles.y[i])) * nx + cx_of(particles.x[i]); };
   cell_start_.assign(std::size_t(nx) * ny + 1, 0);
   cell_of_.resize(surface_.size());
   for (std::size_t s = 0; s < surface_.size(); ++s) {
     const std::uint32_t j = surface_[s];
-    cell_of_[s] = std::uint32_t(cy_of(particles.y[j]) * nx + cx_of(particles.x[j]));
+    cell_of_[s] = std::uint32_t(cell_of(j));
     ++cell_start_[cell_of_[s] + 1];
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
@@ -143,13 +143,13 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   const std::size_t cells = std::size_t(nx) * ny;
   query_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < nf; ++i)
-    if (!particles.free_surface[i]) ++query_start_[std::size_t(cy_of(particles.y[i])) * nx + cx_of(particles.x[i]) + 1];
+    if (!particles.free_surface[i]) ++query_start_[cell_of(i) + 1];
   for (std::size_t c = 1; c <= cells; ++c) query_start_[c] += query_start_[c - 1];
   cell_fill_.assign(query_start_.begin(), query_start_.end() - 1);
   query_sorted_.resize(query_start_[cells]);
   for (std::size_t i = 0; i < nf; ++i)
     if (!particles.free_surface[i])
-      query_sorted_[cell_fill_[std::size_t(cy_of(particles.y[i])) * nx + cx_of(particles.x[i])]++] = std::uint32_t(i);
+      query_sorted_[cell_fill_[cell_of(i)]++] = std::uint32_t(i);
 
   const double diagonal = cell * std::sqrt(2.0);
 #pragma omp parallel

@@ -33,22 +33,18 @@ using Vec9 = Eigen::Matrix<double, 9, 1>;
 struct RowMoments {
   std::vector<Vec9, Eigen::aligned_allocator<Vec9>> basis;  // per pair of the row
   Eigen::Matrix<double, 9, 9> a;
-  int count = 0;  // pairs with W > 0
 };
 
 void row_moments(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, RowMoments& m) {
   const std::uint32_t b = list.begin(i), e = list.end(i);
   m.basis.resize(e - b);
   m.a.setZero();
-  m.count = 0;
   for (std::uint32_t k = b; k < e; ++k) {
-    if (pg.w[k] <= 0.0) continue;
     const Vec9& p = m.basis[k - b] = basis<9>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
     const Vec9 wp = pg.w[k] * p;
     // a += w p p^T, its lower triangle only: the LDLT reads nothing else.
     for (int c = 0; c < 9; ++c)
       for (int r = c; r < 9; ++r) m.a(r, c) += wp(r) * p(c);
-    ++m.count;
   }
 }
 
@@ -63,7 +59,7 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
                 double* gx, double* gy, double* lap) {
   using Vec = Eigen::Matrix<double, N, 1>;
   const std::uint32_t b = list.begin(i), e = list.end(i);
-  if (m.count < N + N / 3 + 1) return false;  // 7 for the quadratic fit, 13 for the cubic
+  if (m.basis.size() < std::size_t(N + N / 3 + 1)) return false;  // 7 for the quadratic fit, 13 for the cubic
   const Eigen::Matrix<double, N, N> a = m.a.template topLeftCorner<N, N>();
   const Eigen::LDLT<Eigen::Matrix<double, N, N>> ldlt(a);
   const auto d = ldlt.vectorD().cwiseAbs();
@@ -77,7 +73,6 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
   if (lap) {  // a row far from an M-matrix lets the PPE amplify particle noise
     double positive = 0.0, negative = 0.0;
     for (std::uint32_t k = b; k < e; ++k) {
-      if (pg.w[k] <= 0.0) continue;
       const Vec p = m.basis[k - b].template head<N>();
       const double c = zl.dot(p) * pg.w[k];
       (c > 0.0 ? positive : negative) += std::abs(c);
@@ -86,11 +81,6 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
   }
   for (std::uint32_t k = b; k < e; ++k) {
     const std::size_t o = k - b;
-    if (pg.w[k] <= 0.0) {
-      if (gx) gx[o] = gy[o] = 0.0;
-      if (lap) lap[o] = 0.0;
-      continue;
-    }
     const Vec p = Vec(m.basis[o].template head<N>()) * pg.w[k];
     if (gx) { gx[o] = zx.dot(p); gy[o] = zy.dot(p); }
     if (lap) lap[o] = zl.dot(p);
@@ -103,7 +93,6 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
 void QuadraticFitOperators::mark_surface_band(const OperatorContext& ctx) {
   const Particles& P = ctx.particles;
   const NeighbourList& list = ctx.list;
-  const PairGeometry& pg = ctx.pairs;
   const std::size_t nf = P.n_fluid;
   band_.assign(P.free_surface.begin(), P.free_surface.begin() + static_cast<std::ptrdiff_t>(nf));
   for (int hop = 0; hop < kSurfaceBandHops; ++hop) {
@@ -113,7 +102,7 @@ void QuadraticFitOperators::mark_surface_band(const OperatorContext& ctx) {
       if (band_[i]) continue;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::uint32_t j = list.index[k];
-        if (pg.w[k] > 0.0 && j < nf && band_[j]) { next_band_[i] = 1; break; }
+        if (j < nf && band_[j]) { next_band_[i] = 1; break; }
       }
     }
     band_.swap(next_band_);
@@ -140,13 +129,15 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
     double* gx = gx_.data() + b;
     double* gy = gy_.data() + b;
     double* lap = lap_.data() + b;
-    thread_local RowMoments moments;
-    if (!band_[i]) row_moments(list, pg, i, h, moments);
-    if (!band_[i] && taylor_fit<5>(list, pg, i, h, moments, gx, gy, lap)) {
-      taylor_fit<9>(list, pg, i, h, moments, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
-      std::copy(gx, gx + (e - b), dx_.data() + b);
-      std::copy(gy, gy + (e - b), dy_.data() + b);
-      continue;
+    if (!band_[i]) {
+      thread_local RowMoments moments;
+      row_moments(list, pg, i, h, moments);
+      if (taylor_fit<5>(list, pg, i, h, moments, gx, gy, lap)) {
+        taylor_fit<9>(list, pg, i, h, moments, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
+        std::copy(gx, gx + (e - b), dx_.data() + b);
+        std::copy(gy, gy + (e - b), dy_.data() + b);
+        continue;
+      }
     }
     fit_[i] = band_[i] ? Fit::surface_band : Fit::ill_conditioned;
     if (!band_[i]) ++fallbacks;

@@ -28,7 +28,6 @@ void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
     double cx = 0.0, cy = 0.0, nx = 0.0, ny = 0.0;
     bool near = false;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      if (pg.w[k] <= 0.0) continue;
       const std::uint32_t j = list.index[k];
       if (j < nf && P.free_surface[j]) near = true;
       const double q = pg.w[k] * inv_wdx;

@@ -36,13 +36,13 @@ void PpeSystem::assemble(const PpeInputs& in) {
   b_.resize(rows);
   gamma_.assign(nf, 0.0);
 
-  // Row lengths: the diagonal plus every active neighbour inside the kernel support.
+  // Row lengths: the diagonal plus every active neighbour (all of them inside the kernel support).
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
     std::uint32_t len = 1;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
-      if (pg.w[k] > 0.0 && row_of_[list.index[k]] != no_row) ++len;
+      if (row_of_[list.index[k]] != no_row) ++len;
     a_.row_start[r + 1] = len;
   }
   a_.row_start[0] = 0;
@@ -61,7 +61,6 @@ void PpeSystem::assemble(const PpeInputs& in) {
     double diag = 0.0, rhs = 0.0;
     if (i < nf) {
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        if (pg.w[k] <= 0.0) continue;
         const double c = in.laplacian[k];
         diag += c;
         const std::uint32_t rj = row_of_[list.index[k]];
@@ -76,7 +75,6 @@ void PpeSystem::assemble(const PpeInputs& in) {
       const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        if (pg.w[k] <= 0.0) continue;
         const double w = pg.w[k] * inv_s;
         rhs += rho0 * w * (gx * pg.rx[k] + gy * pg.ry[k]);
         const std::uint32_t rj = row_of_[list.index[k]];
