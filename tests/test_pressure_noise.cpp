@@ -14,6 +14,7 @@
 //    steps a period, is about 2 pi / 590 = 0.011 of it; the rest is particle-scale change).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -134,6 +135,49 @@ end = 5.0
   std::printf("still tank, alpha = 0.1, %s: largest fluid speed %.3g m/s over t in [0, 1) s, %.3g m/s over [1, 5] s\n",
               GetParam(), start_up, max_speed);
   EXPECT_LT(max_speed, 1e-3 * std::sqrt(9.81 * 0.5));
+}
+
+// The shipped Sec. 3.2 case file (alpha = 0.1, SPS, shifting A = 6 with the speed floor, PPE rows
+// blended towards p = 0 over density ratios 0.90-0.95) at L/dx = 50 over its full duration,
+// t sqrt(g/L) = 39.2: the noise index of the left-wall pressure at y = d/2 over t in [1, 12.5] s,
+// the median of three runs (1e-9 dx perturbations, seeds 1-3: a single run is chaotic and an
+// occasional lone spike moves it), is at most the issue's 0.05. Without the blended rows the same
+// three runs gave 0.577 / 0.078 / 0.079 (conventional) and 0.045 / 0.134 / 0.074 (cq): a
+// contact-line particle joining the surface switched its row to p = 0 at once and moved the whole
+// wall's pressure; with them 0.040 / 0.050 / 0.044 and 0.047 / 0.045 / 0.048 (README, "Clean
+// pressure").
+double case_file_noise_index(const char* scheme, int seed) {
+  const CaseConfig c = load_case(ISPH_CASES_DIR "/sloshing_zhang_s32.toml",
+                                 {"resolution.dx=0.02", std::string("solver.scheme=\"") + scheme + "\"", "resolution.jitter=1e-9",
+                                  "resolution.jitter_seed=" + std::to_string(seed)});
+  std::size_t probe = c.probes.size();
+  for (std::size_t k = 0; k < c.probes.size(); ++k)
+    if (c.probes[k].name == "left_wall_pressure") probe = k;
+  EXPECT_LT(probe, c.probes.size());
+  Simulation sim(c);
+  const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
+  const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
+  const auto last = static_cast<std::size_t>(std::llround(12.5 / sim.dt()));
+  std::vector<double> pressure;
+  for (std::size_t s = 0; s < steps; ++s) {
+    sim.step();
+    EXPECT_FALSE(sim.check_state().has_value());
+    if (sim.step_index() > last) break;
+    const NeighbourSearch& search = sim.search_at_current_positions();
+    pressure.push_back(sample_probes(sim, search, c.probes, c.still_water_level()).at(probe));
+  }
+  const auto half = static_cast<std::size_t>(std::llround(0.025 / sim.dt()));
+  const auto [p_hf, p_signal] = moving_average_split(pressure, first - 1, half);
+  return p_hf / p_signal;
+}
+
+TEST_P(PressureNoise, SloshingCaseFileWallPressureIsSmoothOverItsDuration) {
+  std::vector<double> index;
+  for (int seed : {1, 2, 3}) index.push_back(case_file_noise_index(GetParam(), seed));
+  std::printf("sloshing case file, L/dx = 50, %s, t in [1, 12.5] s: noise index %.4f, %.4f, %.4f (seeds 1-3)\n",
+              GetParam(), index[0], index[1], index[2]);
+  std::sort(index.begin(), index.end());
+  EXPECT_LT(index[1], 0.05);
 }
 
 }  // namespace

@@ -7,7 +7,8 @@ usage: noise_report.py [--out out/noise_report] [--isph build/isph] [--quick] [-
 
 "before" is the solver before the clean-pressure changes (free-surface particles not shifted, A = 2,
 no speed floor, the density error of the source measured against 1 everywhere, dry wall particles
-counted as fluid); "after" is the solver's defaults and the case files, with the --set values. Cases:
+counted as fluid, no PPE rows blended towards p = 0 under the surface); "after" is the solver's
+defaults and the case files, with the --set values. Cases:
 - sloshing Sec. 3.2 at L/dx = 50 to t = 12.516 s (t sqrt(g/L) = 39.2), probes every step, both
   schemes, with the shipped case's settings (alpha = 0.1, SPS) and with the paper's (alpha = 0.01,
   laminar): noise index of the left-wall pressure at y = d/2 over t in [1, 12.5] s, the hf rms of
@@ -40,7 +41,7 @@ ROOT = os.path.dirname(HERE)
 CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
                "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false",
-               "--set", "solver.dry_walls=\"off\""],
+               "--set", "solver.dry_walls=\"off\"", "--set", "solver.surface_blend=0"],
     "after": [],
 }
 SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}

@@ -126,6 +126,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.tolerance", c.tolerance);
   get(r, root, "solver.max_iterations", c.max_iterations);
   get(r, root, "solver.alpha", c.alpha);
+  get(r, root, "solver.surface_blend", c.surface_blend);
   get(r, root, "solver.surface_density_reference", c.surface_density_reference);
   get(r, root, "solver.dry_walls", c.dry_walls);
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);
@@ -204,6 +205,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (!(c.tolerance > 0.0 && c.tolerance < 1.0)) r.fail("solver.tolerance", r.where(root, "solver.tolerance"), "must lie in (0, 1)");
   if (c.max_iterations <= 0) r.fail("solver.max_iterations", r.where(root, "solver.max_iterations"), "must be positive");
   if (!(c.alpha >= 0.0 && c.alpha <= 1.0)) r.fail("solver.alpha", r.where(root, "solver.alpha"), "must lie in [0, 1]");
+  if (!(c.surface_blend >= 0.0 && c.surface_blend <= 0.1))
+    r.fail("solver.surface_blend", r.where(root, "solver.surface_blend"),
+           fmt::format("must lie in [0, 0.1], a band of density ratios above the free-surface threshold 0.9 (got {})", c.surface_blend));
   if (!(c.shifting_speed_floor >= 0.0 && c.shifting_speed_floor <= 1.0))
     r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
            fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));

@@ -117,6 +117,13 @@ struct CaseConfig {
   // free-surface detection (its density test and its quadrants); "all", out of the density ratio
   // of the PPE source too (README, "Clean pressure").
   std::string dry_walls = "off";
+  // Width of the band of density ratios above the free-surface threshold (0.9) over which the PPE
+  // row of a fluid particle not flagged as free surface blends from the Dirichlet row p = 0 (at
+  // the threshold) to the interior row (at the threshold + the width), with a cosine ramp, so that
+  // a particle joining or leaving the surface changes its row by a little; 0: no blending (the
+  // default: with the default shifting it can feed the disorder it is meant to smooth; README,
+  // "Clean pressure").
+  double surface_blend = 0.0;
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;

@@ -184,4 +184,15 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   }
 }
 
+void surface_dirichlet_share(const Particles& P, double threshold, double band, std::vector<double>& share) {
+  const std::size_t nf = P.n_fluid;
+  share.resize(nf);
+  const double pi = std::acos(-1.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    const double t = (P.density_ratio[i] - threshold) / band;
+    share[i] = P.free_surface[i] || t >= 1.0 ? 0.0 : t <= 0.0 ? 1.0 : 0.5 * (1.0 + std::cos(pi * t));
+  }
+}
+
 }  // namespace isph

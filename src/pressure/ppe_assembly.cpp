@@ -70,6 +70,11 @@ void PpeSystem::assemble(const PpeInputs& in) {
       const double gamma = alpha * rho0 * (1.0 - P.density_ratio[i] / reference) / dt + (1.0 - alpha) * rho0 * in.divergence[i];
       gamma_[i] = gamma;
       rhs = -gamma / dt;
+      if (in.dirichlet_share && in.dirichlet_share[i] > 0.0) {
+        const double keep = 1.0 - in.dirichlet_share[i];
+        for (std::uint32_t a = 1; a < len; ++a) val[a] *= keep;
+        rhs *= keep;
+      }
     } else {
       const double inv_s = 1.0 / wall_weight_sum_[i];
       const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];

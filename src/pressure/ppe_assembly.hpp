@@ -4,6 +4,8 @@
 //   interior fluid i:   -sum_j c_ij (p_j - p_i) = -gamma_i / dt,
 //        gamma_i = alpha rho0 (1 - rho*_i/rho0) / dt + (1 - alpha) rho0 div u*_i
 //   free-surface fluid: p_i = 0 (Dirichlet; not an unknown)
+//   fluid i with a Dirichlet share s_i (a band under the surface, optional): the interior row's
+//        off-diagonal entries and right-hand side times (1 - s_i), its diagonal kept
 //   wall particle w with fluid neighbours f:
 //        p_w - sum_f W_wf p_f / sum_f W_wf = rho0 (g - a_w) . sum_f (r_w - r_f) W_wf / sum_f W_wf
 //   wall particle without fluid neighbours: p_w = 0 (not an unknown)
@@ -35,6 +37,10 @@ struct PpeInputs {
   // Per fluid particle, the density ratio it has at rest (below 1 under a free surface), the
   // reference of the density-error share of the source; nullptr: 1 everywhere.
   const double* density_reference = nullptr;
+  // Per fluid particle, the share s in [0, 1] of the Dirichlet row p = 0 in a row off the free
+  // surface: (1 - s) times the interior row, with the diagonal kept, so that s = 1 gives p = 0
+  // (CaseConfig::surface_blend); nullptr: 0 everywhere.
+  const double* dirichlet_share = nullptr;
 };
 
 class PpeSystem {

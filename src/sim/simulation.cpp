@@ -197,6 +197,10 @@ StepReport Simulation::step() {
     fill_density_reference();
     in.density_reference = density_reference_.data();
   }
+  if (config_.surface_blend > 0.0) {
+    surface_dirichlet_share(P, FreeSurfaceParameters{}.density_ratio_threshold, config_.surface_blend, dirichlet_share_);
+    in.dirichlet_share = dirichlet_share_.data();
+  }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
   solve_pressure(in, report);
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;

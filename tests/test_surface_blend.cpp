@@ -1,0 +1,135 @@
+// PPE rows blended towards the Dirichlet row p = 0 over a band of density ratios above the
+// free-surface threshold (CaseConfig::surface_blend), on the Sec. 3.2 tank's water on the lattice
+// at L/dx = 50 under a flat surface:
+//  - the Dirichlet share is 1 at the detection threshold, 0 from threshold + band up, 1/2 at the
+//    band's middle, and 0 on free-surface particles (their row is the Dirichlet row itself);
+//  - a row with share s is the interior row with its off-diagonal entries and right-hand side
+//    times (1 - s) and its diagonal kept; share 1 leaves p_i = 0 as the row's only solution;
+//  - at share 0 everywhere the system is the unblended one, entry for entry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "cases/case_config.hpp"
+#include "cases/scene_builder.hpp"
+#include "core/kernel.hpp"
+#include "core/neighbour_search.hpp"
+#include "physics/conventional_operators.hpp"
+#include "physics/free_surface.hpp"
+#include "physics/pair_geometry.hpp"
+#include "physics_helpers.hpp"
+#include "pressure/ppe_assembly.hpp"
+
+using namespace isph;
+
+namespace {
+
+struct FlatTank {
+  Scene scene;
+  Particles P;
+  NeighbourList candidates;
+  PairGeometry pairs;
+  CubicSpline2D kernel{1.3 * 0.02};
+  std::vector<double> laplacian, divergence;
+};
+
+void build(FlatTank& t) {
+  const CaseConfig c = parse_case(isph::test::sloshing_s32_tank_toml() + "[time]\nend = 1.0\n", "tank.toml", {});
+  Particles full;
+  t.scene = build_scene(c, 0.0, full);
+  t.P = full;
+  const double radius = t.kernel.support() + 0.5 * full.dx;
+  NeighbourSearch search(t.scene.grid(), radius);
+  search.bin(t.P);
+  search.build(t.P, radius, t.candidates);
+  t.pairs.compute(t.P, t.candidates, t.kernel);
+  FreeSurfaceDetector().detect(t.P, t.pairs, t.kernel, lattice_kernel_sum(t.kernel, full.dx));
+  ConventionalOperators(t.kernel.h()).laplacian_coefficients(OperatorContext{t.P, t.pairs}, t.laplacian);
+  // A small divergence everywhere, so that the right-hand side is not zero.
+  t.divergence.assign(t.P.size(), 0.0);
+  for (std::size_t i = 0; i < t.P.n_fluid; ++i) t.divergence[i] = 0.01 * std::sin(37.0 * t.P.x[i] + 11.0 * t.P.y[i]);
+}
+
+PpeInputs inputs(const FlatTank& t) { return PpeInputs{t.P, t.pairs, t.laplacian, t.divergence.data(), 1e-3, 0.1, 0.0, -9.81}; }
+
+// Entry (row of i, column of particle j), 0 if absent.
+double entry(const PpeSystem& s, std::size_t i, std::size_t j) {
+  const CsrMatrix& a = s.matrix();
+  const std::uint32_t r = s.row_of(i), c = s.row_of(j);
+  for (std::uint32_t k = a.row_start[r]; k < a.row_start[r + 1]; ++k)
+    if (a.col[k] == c) return a.val[k];
+  return 0.0;
+}
+
+}  // namespace
+
+TEST(SurfaceBlend, ShareRampsFromOneAtTheThresholdToZeroAtTheBandsEnd) {
+  Particles P;
+  for (int k = 0; k < 6; ++k) P.add(0.1 * k, 0.0, ParticleKind::fluid);
+  P.density_ratio = {0.85, 0.9, 0.925, 0.95, 1.0, 0.92};
+  P.free_surface = {0, 0, 0, 0, 0, 1};
+  std::vector<double> s;
+  surface_dirichlet_share(P, 0.9, 0.05, s);
+  ASSERT_EQ(s.size(), 6u);
+  EXPECT_EQ(s[0], 1.0);
+  EXPECT_NEAR(s[1], 1.0, 1e-12);
+  EXPECT_NEAR(s[2], 0.5, 1e-12);
+  EXPECT_NEAR(s[3], 0.0, 1e-12);
+  EXPECT_EQ(s[4], 0.0);
+  EXPECT_EQ(s[5], 0.0);  // a free-surface particle: its row is p = 0 already
+}
+
+TEST(SurfaceBlend, RowsScaleTheirNeighboursAndSourceByOneMinusTheShare) {
+  FlatTank t;
+  build(t);
+  PpeSystem plain, zero, blended;
+  plain.assemble(inputs(t));
+  std::vector<double> share(t.P.n_fluid, 0.0);
+  PpeInputs in0 = inputs(t);
+  in0.dirichlet_share = share.data();
+  zero.assemble(in0);
+  ASSERT_EQ(zero.unknowns(), plain.unknowns());
+  for (std::size_t k = 0; k < plain.matrix().row_start.back(); ++k) EXPECT_EQ(zero.matrix().val[k], plain.matrix().val[k]);
+  for (std::size_t r = 0; r < plain.unknowns(); ++r) EXPECT_EQ(zero.rhs()[r], plain.rhs()[r]);
+
+  // Three interior particles in the middle of the tank, at shares 0.25, 0.5 and 1.
+  std::vector<std::size_t> picked;
+  for (std::size_t i = 0; i < t.P.n_fluid && picked.size() < 3; ++i)
+    if (!t.P.free_surface[i] && std::abs(t.P.y[i] - 0.25) < 0.011 && std::abs(t.P.x[i] - 0.3 - 0.2 * picked.size()) < 0.011)
+      picked.push_back(i);
+  ASSERT_EQ(picked.size(), 3u);
+  const double shares[3] = {0.25, 0.5, 1.0};
+  for (int k = 0; k < 3; ++k) share[picked[k]] = shares[k];
+  PpeInputs in = inputs(t);
+  in.dirichlet_share = share.data();
+  blended.assemble(in);
+  ASSERT_EQ(blended.unknowns(), plain.unknowns());
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t i = picked[k];
+    const std::uint32_t r = plain.row_of(i);
+    EXPECT_EQ(entry(blended, i, i), entry(plain, i, i));
+    EXPECT_GT(entry(plain, i, i), 0.0);
+    int off = 0;
+    for (std::uint32_t q = plain.matrix().row_start[r]; q < plain.matrix().row_start[r + 1]; ++q) {
+      const std::size_t j = plain.particle_of(plain.matrix().col[q]);
+      if (j == i) continue;
+      EXPECT_NEAR(entry(blended, i, j), (1.0 - shares[k]) * entry(plain, i, j), 1e-12 * std::abs(entry(plain, i, j)));
+      ++off;
+    }
+    EXPECT_GT(off, 8);
+    EXPECT_NEAR(blended.rhs()[r], (1.0 - shares[k]) * plain.rhs()[r], 1e-12 * std::abs(plain.rhs()[r]));
+    EXPECT_NE(plain.rhs()[r], 0.0);
+  }
+  // Share 1: the row is diag * p_i = 0.
+  const std::uint32_t r = blended.row_of(picked[2]);
+  for (std::uint32_t q = blended.matrix().row_start[r]; q < blended.matrix().row_start[r + 1]; ++q)
+    if (q != blended.matrix().diag[r]) EXPECT_EQ(blended.matrix().val[q], 0.0);
+  EXPECT_EQ(blended.rhs()[r], 0.0);
+  // The other rows are untouched (the wall rows' scale, the mean fluid diagonal, included).
+  for (std::size_t row = 0; row < plain.unknowns(); ++row) {
+    const std::size_t i = plain.particle_of(row);
+    if (i < t.P.n_fluid && share[i] > 0.0) continue;
+    EXPECT_EQ(blended.rhs()[row], plain.rhs()[row]);
+  }
+}
