@@ -22,7 +22,8 @@ particles next to the free surface and next to walls.
 Definitions (the clean-pressure issue's): the noise index is rms(p - p_bar) / std(p_bar), p_bar the
 centred moving average over 0.05 s (sloshing) or 0.1 in t sqrt(g/H) (dam break), counting the
 samples whose window lies inside the window; the hf rms is rms(p - p_bar). --quick runs the
-sloshing to 5 s and two seeds. Complete runs in DIR are reused. Run with /usr/bin/python3.
+sloshing to 5 s and two seeds. Complete runs in DIR are reused while the program, the case file
+and the options are the same. Run with /usr/bin/python3.
 """
 import argparse
 import concurrent.futures
@@ -34,6 +35,7 @@ import sys
 from noise_metrics import hf_rms, noise_index
 from plot_lobovsky import G, H, RHO, impact_and_mean
 from plotting import np
+from run_cache import run_key
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -52,18 +54,21 @@ SLOSHING_SETTINGS = {
 
 
 def run(isph, out, name, case, options):
-    """One run into out/runs/name, unless it is already complete with the same options."""
+    """One run into out/runs/name, unless it is already complete with the same options, program and
+    case file (run_cache)."""
     run_dir = os.path.join(out, "runs", name)
     args_file = os.path.join(run_dir, ".noise_args")
     summary = os.path.join(run_dir, "summary.json")
-    if os.path.isfile(summary) and os.path.isfile(args_file) and open(args_file).read() == repr(options):
+    case_file = os.path.join(ROOT, "cases", case + ".toml")
+    key = run_key(isph, case_file, options)
+    if os.path.isfile(summary) and os.path.isfile(args_file) and open(args_file).read() == key:
         return run_dir
-    args = [isph, "run", os.path.join(ROOT, "cases", case + ".toml"), "--out", run_dir, "--quiet"] + options
+    args = [isph, "run", case_file, "--out", run_dir, "--quiet"] + options
     r = subprocess.run(args, env=dict(os.environ, OMP_NUM_THREADS="1"), stderr=subprocess.PIPE, text=True)
     if r.returncode not in (0, 3):
         sys.exit(f"error: {' '.join(args)} failed (exit {r.returncode}):\n{r.stderr}")
     with open(args_file, "w") as f:
-        f.write(repr(options))
+        f.write(key)
     print(f"  {name}: {'ok' if r.returncode == 0 else 'DIVERGED'}", flush=True)
     return run_dir
 

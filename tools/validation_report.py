@@ -14,8 +14,9 @@ uncorrected network). TRUNCATED_PPE is the baseline the network has to beat: the
 iterations from the previous step's pressure instead of the prediction (pressure = "ppe_truncated").
 --convergence adds the convergence studies of Figs. 10 and 14 (report_convergence.py).
 --quick runs every case for a fraction of its duration (the CI version): the numbers are then
-not the paper's and the report says so. Runs already complete in DIR are reused (a rerun after an
-interruption goes on where it stopped). Run with Debian's interpreter (/usr/bin/python3).
+not the paper's and the report says so. Runs already complete in DIR are reused while the program,
+the case file, the model and the options are the same (a rerun after an interruption goes on where
+it stopped). Run with Debian's interpreter (/usr/bin/python3).
 """
 import argparse
 import glob
@@ -27,6 +28,7 @@ import time
 
 from plot_lobovsky import impact_and_mean, sensor1
 from plotting import np, plt
+from run_cache import run_key
 from vtu import read_vtu
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -72,13 +74,15 @@ def run_case(isph, out, case, model_path, dx, end, solver, options, threads):
     """Runs one case with one solver into out/runs/<case>/<solver>, unless already complete."""
     run_dir = os.path.join(out, "runs", case[0], solver)
     summary = os.path.join(run_dir, "summary.json")
-    if os.path.isfile(summary) and json.load(open(summary)).get("status") in ("ok", "diverged") \
-            and os.path.isfile(os.path.join(run_dir, ".report_args")) \
-            and open(os.path.join(run_dir, ".report_args")).read() == repr((dx, end, options)):
-        return run_dir
-    args = [isph, "run", os.path.join(ROOT, "cases", case[1] + ".toml"), "--out", run_dir, "--quiet",
+    case_file = os.path.join(ROOT, "cases", case[1] + ".toml")
+    args = [isph, "run", case_file, "--out", run_dir, "--quiet",
             "--set", f"resolution.dx={dx}", "--set", f"time.end={end}", "--set", f"solver.model={model_path}"]
     args += options
+    key = run_key(isph, case_file, args[5:])
+    if os.path.isfile(summary) and json.load(open(summary)).get("status") in ("ok", "diverged") \
+            and os.path.isfile(os.path.join(run_dir, ".report_args")) \
+            and open(os.path.join(run_dir, ".report_args")).read() == key:
+        return run_dir
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     t0 = time.time()
     print(f"  {case[0]} {solver}: dx = {dx} m to t = {end} s ...", flush=True)
@@ -86,7 +90,7 @@ def run_case(isph, out, case, model_path, dx, end, solver, options, threads):
     if r.returncode not in (0, 3):
         sys.exit(f"error: {' '.join(args)} failed (exit {r.returncode}):\n{r.stderr}")
     with open(os.path.join(run_dir, ".report_args"), "w") as f:
-        f.write(repr((dx, end, options)))
+        f.write(key)
     print(f"  {case[0]} {solver}: {'ok' if r.returncode == 0 else 'DIVERGED'} in {time.time() - t0:.0f} s", flush=True)
     return run_dir
 

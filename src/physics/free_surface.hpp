@@ -45,8 +45,9 @@ void compute_density_ratio(Particles& particles, const PairGeometry& pairs,
                            const CubicSpline2D& kernel, double lattice_sum, const double* wall_wetness = nullptr);
 
 // Per fluid particle off the free surface, the share of the Dirichlet row p = 0 in its PPE row:
-// 1 at a density ratio at or below the detection threshold, 0 from threshold + band up, a cosine
-// ramp between (0 on free-surface particles, whose row is the Dirichlet row itself).
+// 1 at a density ratio (particles.density_ratio, the one the source uses) at or below the
+// detection threshold, 0 from threshold + band up, a cosine ramp between (0 on free-surface
+// particles, whose row is the Dirichlet row itself).
 void surface_dirichlet_share(const Particles& particles, double threshold, double band, std::vector<double>& share);
 
 // p_s = rho * g * z on fluid particles (0 on free-surface and wall particles), with g = -gravity_y.
