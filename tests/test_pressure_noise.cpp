@@ -50,6 +50,45 @@ std::pair<double, double> moving_average_split(const std::vector<double>& p, std
   return {std::sqrt(s2 / double(n)), std::sqrt(std::max(m2 / double(n) - mean_of_mean * mean_of_mean, 0.0))};
 }
 
+// The noise measures of a run of c over t in [1, last] s, from its probes "left_wall_pressure"
+// and "left_wall" sampled every step.
+NoiseResult measure_noise(const CaseConfig& c, double last_time) {
+  std::size_t pressure_probe = c.probes.size(), gauge_probe = c.probes.size();
+  for (std::size_t k = 0; k < c.probes.size(); ++k) {
+    if (c.probes[k].name == "left_wall_pressure") pressure_probe = k;
+    if (c.probes[k].name == "left_wall") gauge_probe = k;
+  }
+  EXPECT_LT(pressure_probe, c.probes.size());
+  EXPECT_LT(gauge_probe, c.probes.size());
+  Simulation sim(c);
+  const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
+  const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
+  const auto last = static_cast<std::size_t>(std::llround(last_time / sim.dt()));
+  std::vector<double> pressure, gauge;
+  double persistence_sum = 0.0;
+  std::size_t persistence_steps = 0;
+  for (std::size_t s = 0; s < steps; ++s) {
+    const StepReport report = sim.step();
+    EXPECT_FALSE(sim.check_state().has_value());
+    if (sim.step_index() > last) break;
+    if (sim.step_index() > first) {
+      persistence_sum += report.persistence;
+      ++persistence_steps;
+    }
+    const NeighbourSearch& search = sim.search_at_current_positions();
+    const std::vector<double> v = sample_probes(sim, search, c.probes, c.still_water_level());
+    pressure.push_back(v.at(pressure_probe));
+    gauge.push_back(v.at(gauge_probe));
+  }
+  const auto half = static_cast<std::size_t>(std::llround(0.025 / sim.dt()));
+  const auto [p_hf, p_signal] = moving_average_split(pressure, first - 1, half);
+  NoiseResult r;
+  r.noise_index = p_hf / p_signal;
+  r.gauge_hf_rms = moving_average_split(gauge, first - 1, half).first;
+  r.persistence = persistence_sum / double(persistence_steps);
+  return r;
+}
+
 NoiseResult run_sloshing(const char* scheme) {
   const std::string text = isph::test::sloshing_s32_tank_toml() + R"([solver]
 alpha = 0.01
@@ -66,31 +105,7 @@ kind = "wave_gauge"
 x = 0.0
 )";
   const CaseConfig c = parse_case(text, "sloshing.toml", {std::string("solver.scheme=\"") + scheme + "\""});
-  Simulation sim(c);
-  const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
-  const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
-  std::vector<double> pressure, gauge;
-  double persistence_sum = 0.0;
-  std::size_t persistence_steps = 0;
-  for (std::size_t s = 0; s < steps; ++s) {
-    const StepReport report = sim.step();
-    EXPECT_FALSE(sim.check_state().has_value());
-    if (sim.step_index() > first) {
-      persistence_sum += report.persistence;
-      ++persistence_steps;
-    }
-    const NeighbourSearch& search = sim.search_at_current_positions();
-    const std::vector<double> v = sample_probes(sim, search, c.probes, c.still_water_level());
-    pressure.push_back(v[0]);
-    gauge.push_back(v[1]);
-  }
-  const auto half = static_cast<std::size_t>(std::llround(0.025 / sim.dt()));
-  const auto [p_hf, p_signal] = moving_average_split(pressure, first - 1, half);
-  NoiseResult r;
-  r.noise_index = p_hf / p_signal;
-  r.gauge_hf_rms = moving_average_split(gauge, first - 1, half).first;
-  r.persistence = persistence_sum / double(persistence_steps);
-  return r;
+  return measure_noise(c, c.end);
 }
 
 class PressureNoise : public ::testing::TestWithParam<const char*> {};
@@ -150,25 +165,7 @@ double case_file_noise_index(const char* scheme, int seed) {
   const CaseConfig c = load_case(ISPH_CASES_DIR "/sloshing_zhang_s32.toml",
                                  {"resolution.dx=0.02", std::string("solver.scheme=\"") + scheme + "\"", "resolution.jitter=1e-9",
                                   "resolution.jitter_seed=" + std::to_string(seed)});
-  std::size_t probe = c.probes.size();
-  for (std::size_t k = 0; k < c.probes.size(); ++k)
-    if (c.probes[k].name == "left_wall_pressure") probe = k;
-  EXPECT_LT(probe, c.probes.size());
-  Simulation sim(c);
-  const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
-  const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
-  const auto last = static_cast<std::size_t>(std::llround(12.5 / sim.dt()));
-  std::vector<double> pressure;
-  for (std::size_t s = 0; s < steps; ++s) {
-    sim.step();
-    EXPECT_FALSE(sim.check_state().has_value());
-    if (sim.step_index() > last) break;
-    const NeighbourSearch& search = sim.search_at_current_positions();
-    pressure.push_back(sample_probes(sim, search, c.probes, c.still_water_level()).at(probe));
-  }
-  const auto half = static_cast<std::size_t>(std::llround(0.025 / sim.dt()));
-  const auto [p_hf, p_signal] = moving_average_split(pressure, first - 1, half);
-  return p_hf / p_signal;
+  return measure_noise(c, 12.5).noise_index;
 }
 
 TEST_P(PressureNoise, SloshingCaseFileWallPressureIsSmoothOverItsDuration) {

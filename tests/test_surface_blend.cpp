@@ -90,7 +90,7 @@ TEST(SurfaceBlend, RowsScaleTheirNeighboursAndSourceByOneMinusTheShare) {
   in0.dirichlet_share = share.data();
   zero.assemble(in0);
   ASSERT_EQ(zero.unknowns(), plain.unknowns());
-  for (std::size_t k = 0; k < plain.matrix().row_start.back(); ++k) EXPECT_EQ(zero.matrix().val[k], plain.matrix().val[k]);
+  for (std::size_t k = 0; k < plain.matrix().nnz(); ++k) EXPECT_EQ(zero.matrix().val[k], plain.matrix().val[k]);
   for (std::size_t r = 0; r < plain.unknowns(); ++r) EXPECT_EQ(zero.rhs()[r], plain.rhs()[r]);
 
   // Three interior particles in the middle of the tank, at shares 0.25, 0.5 and 1.

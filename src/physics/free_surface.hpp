@@ -27,6 +27,7 @@ struct FreeSurfaceParameters {
 class FreeSurfaceDetector {
  public:
   explicit FreeSurfaceDetector(FreeSurfaceParameters params = {}) : params_(params) {}
+  double density_ratio_threshold() const { return params_.density_ratio_threshold; }
 
   // Writes particles.density_ratio (fluid) and particles.free_surface (1 = free surface, walls 0).
   // lattice_sum is the full-neighbourhood kernel sum (lattice_kernel_sum). wall_wetness (per

@@ -198,7 +198,7 @@ StepReport Simulation::step() {
     in.density_reference = density_reference_.data();
   }
   if (config_.surface_blend > 0.0) {
-    surface_dirichlet_share(P, FreeSurfaceParameters{}.density_ratio_threshold, config_.surface_blend, dirichlet_share_);
+    surface_dirichlet_share(P, detector_.density_ratio_threshold(), config_.surface_blend, dirichlet_share_);
     in.dirichlet_share = dirichlet_share_.data();
   }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
