@@ -7,7 +7,8 @@
 #  3. a training run killed after a checkpoint and resumed ends with the same metrics;
 #  4. `isph model info` prints the record, `isph model evaluate` scores the test set as the training
 #     log did, and the Python rebuild of the network (tools/gnn_model.py, PyTorch) reproduces the
-#     C++ inference engine on a test frame;
+#     C++ inference engine on a test frame; tools/dataset_persistence.py gives model evaluate's
+#     persistence;
 #  5. the solver runs with that model in every pressure mode (tests/gnn_modes.sh), and refuses model
 #     files that are not one or were trained for other inputs.
 set -eu
@@ -72,6 +73,14 @@ cat "$work/evaluate.txt"
 awk -v e="$err" -v p="$persistence" '{ for (i = 1; i <= NF; ++i) { if ($i == "surface") m = $(i + 1); if ($i == "persistence") q = $(i + 1) } }
   END { m += 0; q += 0; exit !(m > 0 && q > 0 && (m - e) ^ 2 <= (1e-3 * e) ^ 2 && (q - p) ^ 2 <= (1e-3 * p) ^ 2) }' "$work/evaluate.txt" ||
   { echo "model evaluate disagrees with the training record ($err, $persistence)"; exit 1; }
+# tools/dataset_persistence.py, a second implementation of the persistence baseline (numpy, the
+# same outlier rule), gives model evaluate's figure as its ratio of sums over the test frames.
+/usr/bin/python3 "$tools/dataset_persistence.py" "$work/full" --split test > "$work/persistence.txt"
+cat "$work/persistence.txt"
+summed=$(sed -n 's/.*; summed \([0-9.]*\)$/\1/p' "$work/persistence.txt")
+q=$(awk '{ for (i = 1; i <= NF; ++i) if ($i == "persistence") print $(i + 1) }' "$work/evaluate.txt")
+awk -v s="$summed" -v q="$q" 'BEGIN { exit !(s > 0 && (s - q) ^ 2 <= (1e-3 * q + 5e-5) ^ 2) }' ||
+  { echo "dataset_persistence.py's summed persistence $summed disagrees with model evaluate's $q"; exit 1; }
 set +e
 "$isph" model evaluate "$work/model/full.h5" --data "$work/full" --split validation 2> "$work/split.log"; rc=$?
 set -e

@@ -16,21 +16,8 @@ for example the sloshing sweep (dt = 0.002 s):
   /usr/bin/python3 tools/persistence_events.py data/sloshing_every_step [--split train] [--skip 50]
 """
 import argparse
-import json
-import os
-import sys
 
-try:
-    import h5py
-    import numpy as np
-except ImportError as e:  # Debian's python3-h5py and python3-numpy (scripts/install_deps.sh)
-    print(f"error: {e.name} is missing; run this with /usr/bin/python3 after scripts/install_deps.sh", file=sys.stderr)
-    sys.exit(2)
-
-
-def fail(message):
-    print(f"error: {message}", file=sys.stderr)
-    sys.exit(2)
+from dataset_access import fail, np, open_split, read_metadata
 
 
 def trajectory_events(g, dx, skip):
@@ -87,11 +74,8 @@ def main():
     ap.add_argument("--split", default="test", choices=["train", "test"])
     ap.add_argument("--skip", type=int, default=50, help="frames left out at the start (default 50)")
     a = ap.parse_args()
-    try:
-        meta = json.load(open(os.path.join(a.data, "metadata.json")))
-        f = h5py.File(os.path.join(a.data, a.split + ".h5"), "r")
-    except (OSError, ValueError) as e:
-        fail(f"{a.data}: {e}")
+    meta = read_metadata(a.data)
+    f = open_split(a.data, a.split)
     dx = float(meta["dx"])
     parameters = {t["group"]: t.get("parameters", {}) for t in meta.get("trajectories", {}).get(a.split, [])}
     print(f"{a.data} {a.split}: dt = {meta['dt']:g} s, frame interval {meta['frame_interval']:g} s, dx = {dx:g} m")
