@@ -40,7 +40,7 @@ expect boolean_dry_walls "solver.dry_walls: must be a string" "$base" --set solv
 expect gnn_without_model "needs a model file" "$base" --set solver.pressure=hybrid
 expect missing_model "$work/no_such_model.h5: no such file" "$base" --set solver.pressure=gnn --set solver.model="$work/no_such_model.h5"
 expect negative_gnn_start "solver.gnn_start: must not be negative" "$base" --set solver.pressure=gnn --set solver.model=m.h5 --set solver.gnn_start=-1
-expect truncated_without_iterations "needs solver.correction_iterations >= 1" "$base" --set solver.pressure=ppe_truncated
+expect truncated_without_iterations "needs solver.correction_iterations (0 reuses" "$base" --set solver.pressure=ppe_truncated
 expect negative_correction "solver.correction_iterations: must not be negative" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=-1
 expect correction_with_ppe "applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.correction_iterations=4
 slosh="$cases/sloshing_zhang_s32.toml"; wave="$cases/solitary_wave_zhang_s33.toml"; semi="$cases/dam_break_semicircle.toml"

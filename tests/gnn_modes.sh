@@ -12,6 +12,8 @@
 #  - "gnn" with correction_iterations: the few PPE-solver iterations after each prediction keep
 #    the total energy from growing, which the uncorrected network does not;
 #  - "ppe_truncated" allowed as many iterations as the PPE: the PPE run itself, to the last bit;
+#    with none (K = 0), the previous step's pressure reused: no fluid particle off the free
+#    surface changes its pressure on any of its steps;
 #  - model files that are missing, not HDF5, or trained for other inputs: exit 2, the file named,
 #    no output written.
 set -eu
@@ -31,6 +33,7 @@ growth() { /usr/bin/python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.a
 "$isph" "${base[@]}" --set solver.pressure=gnn_warmstart --out "$work/warm"
 "$isph" "${base[@]}" --set solver.pressure=gnn --set solver.correction_iterations=8 --out "$work/corrected"
 "$isph" "${base[@]}" --set solver.pressure=ppe_truncated --set solver.correction_iterations=2000 --out "$work/truncated"
+"$isph" "${base[@]}" --set solver.pressure=ppe_truncated --set solver.correction_iterations=0 --set time.end=0.3 --out "$work/truncated0"
 
 read -r steps gnn ppe fallbacks mode <<< "$(summary "$work/gnn/summary.json" steps gnn_steps ppe_steps guard_fallbacks pressure_mode)"
 dt=$(summary "$work/gnn/summary.json" dt)
@@ -97,6 +100,17 @@ read -r mode ppe <<< "$(summary "$work/truncated/summary.json" pressure_mode ppe
 [ "$mode" = ppe_truncated ] && [ "$ppe" -eq "$steps" ] && cmp -s "$work/ppe/probes.csv" "$work/truncated/probes.csv" ||
   { echo "ppe_truncated with the PPE's iteration limit differs from the PPE run"; exit 1; }
 echo "ppe_truncated (2000 iterations): the PPE run's probes to the last bit"
+# With K = 0 the persistence (the change of the pressure off the free surface over the step) is
+# exactly 0 on every truncated step (pressure_source 4), and the steps before gnn_start solve.
+/usr/bin/python3 - "$work/truncated0/diagnostics.csv" <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["pressure_source"] not in ("", None)]
+frozen = [float(r["persistence"]) for r in rows if r["pressure_source"] == "4"]
+solved = [float(r["persistence"]) for r in rows if r["pressure_source"] == "0" and float(r["time"]) > 0]
+print(f"ppe_truncated, K = 0: {len(frozen)} steps reusing the pressure, largest persistence {max(frozen, default=-1):.3g}; "
+      f"{len(solved)} solved steps before gnn_start, largest {max(solved, default=0):.3g}")
+sys.exit(0 if frozen and max(frozen) == 0.0 and solved and max(solved) > 0.0 else 1)
+PY
 
 # Model files that cannot be used.
 echo "not a model" > "$work/not_a_model.h5"

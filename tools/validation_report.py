@@ -11,7 +11,8 @@ is used at the dx it was trained at; ISPH and ISPH_CQ run at the same dx, so tha
 compared like for like. ISPH_GNN is the cq scheme with pressure = "hybrid" (the guard on) and K
 correction iterations of the PPE solver after each prediction (default 8; 0 is the paper's
 uncorrected network). TRUNCATED_PPE is the baseline the network has to beat: the same K
-iterations from the previous step's pressure instead of the prediction (pressure = "ppe_truncated").
+iterations from the previous step's pressure instead of the prediction (pressure = "ppe_truncated";
+with K = 0 the previous step's pressure itself).
 --convergence adds the convergence studies of Figs. 10 and 14 (report_convergence.py).
 --quick runs every case for a fraction of its duration (the CI version): the numbers are then
 not the paper's and the report says so. Runs already complete in DIR are reused while the program,
@@ -43,9 +44,9 @@ def solvers(k):
         "ISPH_GNN": ["--set", "solver.scheme=cq", "--set", "solver.pressure=hybrid",
                      "--set", f"solver.correction_iterations={k}"],
     }
-    if k > 0:
-        s["TRUNCATED_PPE"] = ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe_truncated",
-                              "--set", f"solver.correction_iterations={k}"]
+    # With k = 0 it reuses the previous step's pressure.
+    s["TRUNCATED_PPE"] = ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe_truncated",
+                          "--set", f"solver.correction_iterations={k}"]
     return s
 
 # name, case file, model, end time (s) of the full and the quick run, snapshot time (s).
@@ -380,7 +381,9 @@ def main():
                 "PPE solver after each prediction (`solver.correction_iterations`)."
                 + (f" TRUNCATED_PPE: the same {a.correction_iterations} iterations from the previous step's pressure, "
                    "without the network (`pressure = \"ppe_truncated\"`), from the same `gnn_start`."
-                   if a.correction_iterations > 0 else "") + "\n\n")
+                   if a.correction_iterations > 0 else
+                   " TRUNCATED_PPE: the previous step's pressure reused, without the network (`pressure = "
+                   "\"ppe_truncated\"`, no iterations), from the same `gnn_start`.") + "\n\n")
         f.write("## Errors (ours, and the paper's where it quotes one)\n\n")
         paper_names = ["ISPH", "ISPH_CQ", "ISPH_GNN"]
         f.write("| case | metric | " + " | ".join(names) + " | " + " | ".join("paper " + s for s in paper_names)

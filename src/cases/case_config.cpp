@@ -188,9 +188,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   const bool correction_given = root.at_path("solver.correction_iterations").node() != nullptr;
   if (correction_given && c.correction_iterations < 0)
     r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"), "must not be negative");
-  else if (c.pressure == PressureMode::ppe_truncated && c.correction_iterations_used() == 0)
+  else if (c.pressure == PressureMode::ppe_truncated && !correction_given)
     r.fail("solver.correction_iterations", r.where(root, "solver.pressure"),
-           "pressure = \"ppe_truncated\" needs solver.correction_iterations >= 1");
+           "pressure = \"ppe_truncated\" needs solver.correction_iterations (0 reuses the previous step's pressure)");
   else if (c.correction_iterations_used() > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
     r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"),
            fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));

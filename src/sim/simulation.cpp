@@ -301,6 +301,10 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     if (const int k = config_.correction_iterations_used(); k > 0 && config_.pressure != PressureMode::gnn_warmstart) {
       take(ppe_.solve_assembled(P, k));
       report.ppe_converged = true;
+    } else if (!gnn_) {
+      // ppe_truncated with K = 0: the previous step's fluid pressure, with this step's
+      // free-surface and wall rows, is the pressure.
+      ppe_.complete_from_fluid(P);
     }
     t0 = clock_type::now();
     report.gnn_residual = ppe_.relative_residual(P);
