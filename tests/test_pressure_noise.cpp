@@ -50,7 +50,7 @@ std::pair<double, double> moving_average_split(const std::vector<double>& p, std
   return {std::sqrt(s2 / double(n)), std::sqrt(std::max(m2 / double(n) - mean_of_mean * mean_of_mean, 0.0))};
 }
 
-// The noise measures of a run of c over t in [1, last] s, from its probes "left_wall_pressure"
+// The noise measures of a run of c over t in [1, last_time] s, from its probes "left_wall_pressure"
 // and "left_wall" sampled every step.
 NoiseResult measure_noise(const CaseConfig& c, double last_time) {
   std::size_t pressure_probe = c.probes.size(), gauge_probe = c.probes.size();
@@ -61,16 +61,14 @@ NoiseResult measure_noise(const CaseConfig& c, double last_time) {
   EXPECT_LT(pressure_probe, c.probes.size());
   EXPECT_LT(gauge_probe, c.probes.size());
   Simulation sim(c);
-  const auto steps = static_cast<std::size_t>(std::llround(c.end / sim.dt()));
   const auto first = static_cast<std::size_t>(std::llround(1.0 / sim.dt()));
-  const auto last = static_cast<std::size_t>(std::llround(last_time / sim.dt()));
+  const auto steps = static_cast<std::size_t>(std::llround(std::min(c.end, last_time) / sim.dt()));
   std::vector<double> pressure, gauge;
   double persistence_sum = 0.0;
   std::size_t persistence_steps = 0;
   for (std::size_t s = 0; s < steps; ++s) {
     const StepReport report = sim.step();
     EXPECT_FALSE(sim.check_state().has_value());
-    if (sim.step_index() > last) break;
     if (sim.step_index() > first) {
       persistence_sum += report.persistence;
       ++persistence_steps;

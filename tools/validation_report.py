@@ -76,10 +76,9 @@ def run_case(isph, out, case, model_path, dx, end, solver, options, threads):
     run_dir = os.path.join(out, "runs", case[0], solver)
     summary = os.path.join(run_dir, "summary.json")
     case_file = os.path.join(ROOT, "cases", case[1] + ".toml")
-    args = [isph, "run", case_file, "--out", run_dir, "--quiet",
-            "--set", f"resolution.dx={dx}", "--set", f"time.end={end}", "--set", f"solver.model={model_path}"]
-    args += options
-    key = run_key(isph, case_file, args[5:])
+    settings = ["--set", f"resolution.dx={dx}", "--set", f"time.end={end}", "--set", f"solver.model={model_path}"] + options
+    args = [isph, "run", case_file, "--out", run_dir, "--quiet"] + settings
+    key = run_key(isph, case_file, settings)
     if os.path.isfile(summary) and json.load(open(summary)).get("status") in ("ok", "diverged") \
             and os.path.isfile(os.path.join(run_dir, ".report_args")) \
             and open(os.path.join(run_dir, ".report_args")).read() == key:
