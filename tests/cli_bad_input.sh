@@ -43,6 +43,8 @@ expect negative_gnn_start "solver.gnn_start: must not be negative" "$base" --set
 expect truncated_without_iterations "needs solver.correction_iterations (0 reuses" "$base" --set solver.pressure=ppe_truncated
 expect negative_correction "solver.correction_iterations: must not be negative" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=-1
 expect correction_with_ppe "applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.correction_iterations=4
+expect negative_sweeps "solver.relaxation_sweeps: must not be negative" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=0 --set solver.relaxation_sweeps=-1
+expect sweeps_with_ppe "solver.relaxation_sweeps.*applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.relaxation_sweeps=2
 slosh="$cases/sloshing_zhang_s32.toml"; wave="$cases/solitary_wave_zhang_s33.toml"; semi="$cases/dam_break_semicircle.toml"
 expect zero_omega "motion.omega_ratio: must be positive" "$slosh" --set motion.omega_ratio=0
 sed 's/^omega_ratio = .*/omega = -1.0/' "$slosh" > "$work/negative_omega.toml"

@@ -11,6 +11,7 @@
 #  - "gnn_warmstart": the PPE converges every step from the prediction;
 #  - "gnn" with correction_iterations: the few PPE-solver iterations after each prediction keep
 #    the total energy from growing, which the uncorrected network does not;
+#  - "gnn" with relaxation_sweeps: four Jacobi sweeps after each prediction do the same;
 #  - "ppe_truncated" allowed as many iterations as the PPE: the PPE run itself, to the last bit;
 #    with none (K = 0), the previous step's pressure reused: no fluid particle off the free
 #    surface changes its pressure on any of its steps;
@@ -32,6 +33,7 @@ growth() { /usr/bin/python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.a
 "$isph" "${base[@]}" --set solver.pressure=hybrid --set solver.guard_residual=1e-12 --out "$work/hybrid" 2> "$work/hybrid.log"
 "$isph" "${base[@]}" --set solver.pressure=gnn_warmstart --out "$work/warm"
 "$isph" "${base[@]}" --set solver.pressure=gnn --set solver.correction_iterations=8 --out "$work/corrected"
+"$isph" "${base[@]}" --set solver.pressure=gnn --set solver.relaxation_sweeps=4 --out "$work/relaxed"
 "$isph" "${base[@]}" --set solver.pressure=ppe_truncated --set solver.correction_iterations=2000 --out "$work/truncated"
 "$isph" "${base[@]}" --set solver.pressure=ppe_truncated --set solver.correction_iterations=0 --set time.end=0.3 --out "$work/truncated0"
 
@@ -94,6 +96,11 @@ read -r gnn iterations <<< "$(summary "$work/corrected/summary.json" gnn_steps p
 e_corrected=$(growth "$work/corrected/diagnostics.csv")
 echo "largest total energy over the initial: PPE $e_ppe, gnn with 8 correction iterations $e_corrected ($gnn network steps, $iterations iterations a step), uncorrected gnn $e_gnn"
 awk -v c="$e_corrected" -v p="$e_ppe" -v n="$gnn" 'BEGIN { exit !(c < p + 0.01 && n > 0) }' || { echo "the corrected gnn gains energy"; exit 1; }
+# Four Jacobi sweeps (no Krylov iterations) smooth the same particle-scale residual: the same bound.
+read -r gnn sweeps <<< "$(summary "$work/relaxed/summary.json" gnn_steps relaxation_sweeps)"
+e_relaxed=$(growth "$work/relaxed/diagnostics.csv")
+echo "largest total energy over the initial: gnn with $sweeps Jacobi sweeps $e_relaxed ($gnn network steps)"
+awk -v c="$e_relaxed" -v p="$e_ppe" -v n="$gnn" -v s="$sweeps" 'BEGIN { exit !(c < p + 0.01 && n > 0 && s == 4) }' || { echo "the relaxed gnn gains energy"; exit 1; }
 # ppe_truncated takes over at gnn_start from the previous pressure, as the PPE does; allowed the
 # PPE's max_iterations it stops at the PPE's tolerance, so the runs must agree bit for bit.
 read -r mode ppe <<< "$(summary "$work/truncated/summary.json" pressure_mode ppe_steps)"

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -37,14 +38,17 @@ struct Outcome {
   double residual_max = 0.0;  // of the pressure the network path gave, after any correction
 };
 
-// correction: iterations of the PPE solver after each prediction (0: the network's answer itself).
-Outcome run_still_water(isph::PressureMode mode, const std::string& model, double seconds, int correction = 0) {
+// correction: iterations of the PPE solver after each prediction (0: the network's answer itself);
+// sweeps: Jacobi relaxation sweeps before them.
+Outcome run_still_water(isph::PressureMode mode, const std::string& model, double seconds, int correction = 0,
+                        int sweeps = 0) {
   const double d = 0.2, dx = 0.01, width = 0.4;
   isph::CaseConfig c = isph::test::dam_break_config(width, 0.3, width, d, dx, seconds);
   c.pressure = mode;
   c.model = model;
   c.gnn_start = 0.0;
   c.correction_iterations = correction;
+  c.relaxation_sweeps = sweeps;
   isph::Simulation sim(c);
   Outcome o;
   o.steps = std::lround(seconds / sim.dt());
@@ -111,4 +115,20 @@ TEST(PressureModes, CorrectionIterationsReduceTheWrongNetworksResidual) {
   const Outcome corrected = run_still_water(isph::PressureMode::gnn, model, 0.01, 40);
   EXPECT_GT(raw.residual_max, 1.0);
   EXPECT_LT(corrected.residual_max, 1.0);
+}
+
+TEST(PressureModes, RelaxationSweepsSmoothTheResidualOfAPrediction) {
+  // p = p_s (the hydrostatic network) differs from the PPE's still-water pressure mostly at the
+  // particle scale: p_s steps from column to column with the depth to the nearest surface
+  // particle, and the source reacts to the lattice's density errors. A Jacobi sweep multiplies an
+  // error mode by 1 - lambda, lambda the mode's eigenvalue of D^-1 A: near 1 for the particle-scale
+  // modes, near 0 for smooth ones. The residual weighs the particle-scale part most, so four sweeps
+  // must cut the largest residual over the steps by more than half, and keep the water at rest.
+  const std::string model = write_model("hydrostatic_relaxed", false, 0.0f);
+  const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.1);
+  const Outcome relaxed = run_still_water(isph::PressureMode::gnn, model, 0.1, 0, 4);
+  EXPECT_EQ(relaxed.gnn_steps, relaxed.steps);
+  EXPECT_LT(relaxed.residual_max, 0.5 * raw.residual_max);
+  EXPECT_LT(relaxed.max_speed, kAtRest);
+  std::printf("largest residual of p = p_s: %.3g; after four Jacobi sweeps: %.3g\n", raw.residual_max, relaxed.residual_max);
 }

@@ -4,7 +4,7 @@ a report folder: report.md (every error the paper quotes, ours beside the paper'
 and the runs themselves.
 
 usage: validation_report.py [--out DIR] [--isph build/isph] [--quick] [--only NAME,...] [--threads N]
-                            [--correction-iterations K] [--convergence]
+                            [--correction-iterations K] [--relaxation-sweeps N] [--convergence]
 
 Each case runs at the particle spacing of its family's shipped model (models/*.h5), since a model
 is used at the dx it was trained at; ISPH and ISPH_CQ run at the same dx, so that the solvers are
@@ -12,7 +12,8 @@ compared like for like. ISPH_GNN is the cq scheme with pressure = "hybrid" (the 
 correction iterations of the PPE solver after each prediction (default 8; 0 is the paper's
 uncorrected network). TRUNCATED_PPE is the baseline the network has to beat: the same K
 iterations from the previous step's pressure instead of the prediction (pressure = "ppe_truncated";
-with K = 0 the previous step's pressure itself).
+with K = 0 the previous step's pressure itself). --relaxation-sweeps N adds N Jacobi sweeps on the
+PPE before the K iterations to both (`solver.relaxation_sweeps`, default 0).
 --convergence adds the convergence studies of Figs. 10 and 14 (report_convergence.py).
 --quick runs every case for a fraction of its duration (the CI version): the numbers are then
 not the paper's and the report says so. Runs already complete in DIR are reused while the program,
@@ -36,8 +37,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 G = 9.81
 
-def solvers(k):
-    """Each solver's options, for k correction iterations."""
+def solvers(k, sweeps=0):
+    """Each solver's options, for k correction iterations after `sweeps` Jacobi sweeps."""
     s = {
         "ISPH": ["--set", "solver.scheme=conventional", "--set", "solver.pressure=ppe"],
         "ISPH_CQ": ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe"],
@@ -47,6 +48,9 @@ def solvers(k):
     # With k = 0 it reuses the previous step's pressure.
     s["TRUNCATED_PPE"] = ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe_truncated",
                           "--set", f"solver.correction_iterations={k}"]
+    if sweeps > 0:
+        for name in ("ISPH_GNN", "TRUNCATED_PPE"):
+            s[name] += ["--set", f"solver.relaxation_sweeps={sweeps}"]
     return s
 
 # name, case file, model, end time (s) of the full and the quick run, snapshot time (s).
@@ -316,12 +320,16 @@ def main():
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--correction-iterations", type=int, default=8,
                     help="PPE-solver iterations after each prediction (0: the paper's uncorrected network)")
+    ap.add_argument("--relaxation-sweeps", type=int, default=0,
+                    help="Jacobi sweeps on the PPE after each prediction, before the K iterations (both GNN and truncated)")
     ap.add_argument("--convergence", action="store_true",
                     help="also the sloshing and solitary-wave errors against dx (Figs. 10, 14)")
     a = ap.parse_args()
     if a.correction_iterations < 0:
         sys.exit("error: --correction-iterations must not be negative")
-    solver_options = solvers(a.correction_iterations)
+    if a.relaxation_sweeps < 0:
+        sys.exit("error: --relaxation-sweeps must not be negative")
+    solver_options = solvers(a.correction_iterations, a.relaxation_sweeps)
     names = list(solver_options)
     if not os.access(a.isph, os.X_OK):
         sys.exit(f"error: {a.isph}: no such program (build first: scripts/build.sh)")
@@ -382,7 +390,9 @@ def main():
                    "without the network (`pressure = \"ppe_truncated\"`), from the same `gnn_start`."
                    if a.correction_iterations > 0 else
                    " TRUNCATED_PPE: the previous step's pressure reused, without the network (`pressure = "
-                   "\"ppe_truncated\"`, no iterations), from the same `gnn_start`.") + "\n\n")
+                   "\"ppe_truncated\"`, no iterations), from the same `gnn_start`.")
+                + (f" Both with {a.relaxation_sweeps} Jacobi sweeps on the PPE before the iterations "
+                   "(`solver.relaxation_sweeps`)." if a.relaxation_sweeps > 0 else "") + "\n\n")
         f.write("## Errors (ours, and the paper's where it quotes one)\n\n")
         paper_names = ["ISPH", "ISPH_CQ", "ISPH_GNN"]
         f.write("| case | metric | " + " | ".join(names) + " | " + " | ".join("paper " + s for s in paper_names)

@@ -284,6 +284,7 @@ class Run {
     if (config_.departs_from_ppe()) {
       j["gnn_start"] = config_.gnn_start_time();
       j["correction_iterations"] = config_.correction_iterations_used();
+      j["relaxation_sweeps"] = config_.relaxation_sweeps;
     }
     if (config_.pressure == PressureMode::hybrid) j["guard_residual"] = config_.guard_residual;
     j["gnn_steps"] = stats_.gnn_steps;

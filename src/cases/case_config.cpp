@@ -121,6 +121,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.gnn_start", c.gnn_start);
   get(r, root, "solver.guard_residual", c.guard_residual);
   get(r, root, "solver.correction_iterations", c.correction_iterations);
+  get(r, root, "solver.relaxation_sweeps", c.relaxation_sweeps);
   get(r, root, "solver.linear_solver", c.linear_solver);
   get(r, root, "solver.amg_setup_interval", c.amg_setup_interval);
   get(r, root, "solver.tolerance", c.tolerance);
@@ -193,6 +194,11 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
            "pressure = \"ppe_truncated\" needs solver.correction_iterations (0 reuses the previous step's pressure)");
   else if (c.correction_iterations_used() > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
     r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"),
+           fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
+  if (c.relaxation_sweeps < 0)
+    r.fail("solver.relaxation_sweeps", r.where(root, "solver.relaxation_sweeps"), "must not be negative");
+  else if (c.relaxation_sweeps > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
+    r.fail("solver.relaxation_sweeps", r.where(root, "solver.relaxation_sweeps"),
            fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
   try {
     parse_linear_solver(c.linear_solver);

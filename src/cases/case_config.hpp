@@ -103,6 +103,11 @@ struct CaseConfig {
   // at it (0: the prediction as it is, the paper's method); ppe_truncated: its iterations.
   // < 0: the mode's default (correction_iterations_used()).
   int correction_iterations = -1;
+  // gnn, hybrid, ppe_truncated: Jacobi sweeps x += D^-1 (b - A x) on the PPE applied to the
+  // prediction (or the reused pressure) before the correction iterations and the guard: a smoother
+  // for the particle-scale part of the pressure, which local inputs do not predict (README,
+  // ISPH_GNN). 0: none.
+  int relaxation_sweeps = 0;
   std::string linear_solver = "bicgstab_ilu0";  // or "bicgstab_jacobi", "amg"
   int amg_setup_interval = 10;  // amg: PPE solves between two builds of the multigrid hierarchy
   double tolerance = 1e-6;

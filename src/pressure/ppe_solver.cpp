@@ -117,6 +117,22 @@ void PpeSolver::complete_from_fluid(Particles& particles) {
   scatter(particles);
 }
 
+void PpeSolver::relax(Particles& particles, int sweeps) {
+  gather(particles);
+  const CsrMatrix& a = system_.matrix();
+  const std::vector<double>& b = system_.rhs();
+  const std::size_t rows = a.rows;
+  r_.resize(rows);
+  for (int s = 0; s < sweeps; ++s) {
+    a.multiply(x_.data(), r_.data());
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < rows; ++i) x_[i] += (b[i] - r_[i]) / a.val[a.diag[i]];
+  }
+  if (params_.clamp_negative) clamp_fluid_tension(particles);
+  else walls_from_fluid(particles);
+  scatter(particles);
+}
+
 double PpeSolver::relative_residual(const Particles& particles) {
   gather(particles);
   const CsrMatrix& a = system_.matrix();

@@ -56,6 +56,10 @@ class PpeSolver {
   // system prescribes it (free surface, floating groups), tension clamped where configured, and
   // the wall pressure of Eq. (20) from that fluid pressure.
   void complete_from_fluid(Particles& particles);
+  // `sweeps` Jacobi sweeps x <- x + D^-1 (b - A x) on the assembled system (fluid and wall rows)
+  // from the pressure now in `particles`, then completed as by complete_from_fluid. A smoother:
+  // it damps the particle-scale part of the error and leaves the smooth part nearly as it was.
+  void relax(Particles& particles, int sweeps);
   // ||b - A x|| / ||b|| of the pressure now in `particles`, the solver's own residual measure
   // (one sparse product). 0 where b = 0.
   double relative_residual(const Particles& particles);

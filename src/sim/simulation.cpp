@@ -295,13 +295,20 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
       ppe_.complete_from_fluid(P);
     }
     timings_.gnn += seconds_since(t0);
+    // Jacobi sweeps smooth the particle-scale part of the prediction's (or the reused pressure's)
+    // error, the part that local inputs do not predict (README, ISPH_GNN).
+    if (config_.relaxation_sweeps > 0) {
+      t0 = clock_type::now();
+      ppe_.relax(P, config_.relaxation_sweeps);
+      timings_.solve += seconds_since(t0);
+    }
     // A few iterations of the PPE solver remove the prediction's particle-scale residual, which
     // a network of local features cannot predict (README, ISPH_GNN); they are not meant to
     // converge. ppe_truncated runs them from the previous pressure instead.
     if (const int k = config_.correction_iterations_used(); k > 0 && config_.pressure != PressureMode::gnn_warmstart) {
       take(ppe_.solve_assembled(P, k));
       report.ppe_converged = true;
-    } else if (!gnn_) {
+    } else if (!gnn_ && config_.relaxation_sweeps == 0) {
       // ppe_truncated with K = 0: the previous step's fluid pressure, with this step's
       // free-surface and wall rows, is the pressure.
       ppe_.complete_from_fluid(P);
