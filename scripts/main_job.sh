@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The main job: builds, runs the Lobovsky H = 300 mm dam break to t sqrt(g/H) = 8 twice at the
-# shipped dam-break model's spacing (dx = 0.01 m, H/dx = 30) -- with the PPE (ISPH_CQ) and with the
-# hybrid ISPH_GNN (the model's prediction, eight PPE-solver iterations after it, guarded) -- and plots sensor-1 pressure of both
-# against the experiment: out/dam_break_lobovsky_h300/sensor1.png. Extra arguments go to both runs.
+# The main job: builds, runs the Lobovsky H = 300 mm dam break to t sqrt(g/H) = 8 three times at the
+# shipped dam-break model's spacing (dx = 0.01 m, H/dx = 30) -- with the PPE (ISPH_CQ), with the
+# hybrid ISPH_GNN (the model's prediction, eight PPE-solver iterations after it, guarded) and with
+# the network without solver iterations, its prediction smoothed by four Jacobi sweeps (right in
+# the mean, but with a field-wide pressure oscillation after t sqrt(g/H) = 4.5: README,
+# "Relaxation sweeps") -- and plots
+# sensor-1 pressure of all three against the experiment: out/dam_break_lobovsky_h300/sensor1.png.
+# Extra arguments go to every run.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh || exit 1
@@ -15,12 +19,14 @@ echo "== ISPH_CQ (PPE)"
 ./build/isph run "$case" --out "$out/ppe" "${common[@]}" --set solver.pressure=ppe "$@" || rc=$?
 echo "== ISPH_GNN (hybrid: $model, corrected by 8 PPE-solver iterations, guarded by the PPE residual)"
 ./build/isph run "$case" --out "$out/hybrid" "${common[@]}" --set solver.pressure=hybrid "$@" || rc=$?
-if [ -f "$out/ppe/probes.csv" ] && [ -f "$out/hybrid/probes.csv" ]; then
+echo "== ISPH_GNN (gnn: $model, no PPE-solver iterations, four Jacobi sweeps after each prediction)"
+./build/isph run "$case" --out "$out/gnn_relaxed" "${common[@]}" --set solver.pressure=gnn --set solver.relaxation_sweeps=4 "$@" || rc=$?
+if [ -f "$out/ppe/probes.csv" ] && [ -f "$out/hybrid/probes.csv" ] && [ -f "$out/gnn_relaxed/probes.csv" ]; then
   /usr/bin/python3 tools/plot_lobovsky.py --reference ../shared/reference --out "$out/sensor1.png" \
-    "$out/ppe=ISPH_CQ (PPE)" "$out/hybrid=ISPH_GNN (hybrid)" || rc=${rc:-1}
+    "$out/ppe=ISPH_CQ (PPE)" "$out/hybrid=ISPH_GNN (hybrid)" "$out/gnn_relaxed=ISPH_GNN (network + 4 Jacobi sweeps)" || rc=${rc:-1}
   /usr/bin/python3 - "$out" <<'PY' || rc=1
 import json, sys
-for name in ("ppe", "hybrid"):
+for name in ("ppe", "hybrid", "gnn_relaxed"):
     s = json.load(open(f"{sys.argv[1]}/{name}/summary.json"))
     print(f"{name}: {s['status']}, {s['steps']} steps in {s['wall_seconds']:.1f} s; pressure {s['pressure_seconds_per_step'] * 1e3:.2f} ms/step "
           f"({s['ppe_iterations_mean']:.1f} PPE-solver iterations); {s['gnn_steps']} steps by the network, {s['ppe_steps']} by the PPE ({s['guard_fallbacks']} guard fallbacks)")
