@@ -186,20 +186,24 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (root.at_path("solver.gnn_start").node() && !(c.gnn_start >= 0.0))
     r.fail("solver.gnn_start", r.where(root, "solver.gnn_start"), "must not be negative");
   if (!(c.guard_residual > 0.0)) r.fail("solver.guard_residual", r.where(root, "solver.guard_residual"), "must be positive");
+  // Corrections of a given pressure (iterations, sweeps) need a mode that gives one.
+  const bool corrects = c.pressure != PressureMode::ppe && c.pressure != PressureMode::gnn_warmstart;
+  const auto wrong_mode = [&](const char* key) {
+    r.fail(key, r.where(root, key),
+           fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
+  };
   const bool correction_given = root.at_path("solver.correction_iterations").node() != nullptr;
   if (correction_given && c.correction_iterations < 0)
     r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"), "must not be negative");
   else if (c.pressure == PressureMode::ppe_truncated && !correction_given)
     r.fail("solver.correction_iterations", r.where(root, "solver.pressure"),
            "pressure = \"ppe_truncated\" needs solver.correction_iterations (0 reuses the previous step's pressure)");
-  else if (c.correction_iterations_used() > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
-    r.fail("solver.correction_iterations", r.where(root, "solver.correction_iterations"),
-           fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
+  else if (c.correction_iterations_used() > 0 && !corrects)
+    wrong_mode("solver.correction_iterations");
   if (c.relaxation_sweeps < 0)
     r.fail("solver.relaxation_sweeps", r.where(root, "solver.relaxation_sweeps"), "must not be negative");
-  else if (c.relaxation_sweeps > 0 && (c.pressure == PressureMode::ppe || c.pressure == PressureMode::gnn_warmstart))
-    r.fail("solver.relaxation_sweeps", r.where(root, "solver.relaxation_sweeps"),
-           fmt::format("applies to the gnn, hybrid and ppe_truncated modes, not to pressure = \"{}\"", to_string(c.pressure)));
+  else if (c.relaxation_sweeps > 0 && !corrects)
+    wrong_mode("solver.relaxation_sweeps");
   try {
     parse_linear_solver(c.linear_solver);
   } catch (const std::invalid_argument&) {
