@@ -56,7 +56,7 @@ struct Operators {
   Operators(const OperatorContext& ctx, double h) : conv(h), cq(h) {
     conv.laplacian_coefficients(ctx, coeff);
     conv.prepare_gradient(ctx);
-    cq.prepare(ctx, conv, coeff);
+    cq.prepare(ctx, conv);
   }
 };
 

@@ -31,6 +31,7 @@ struct FlatTank {
   NeighbourList candidates;
   PairGeometry pairs;
   CubicSpline2D kernel{1.3 * 0.02};
+  ConventionalOperators operators{kernel.h()};
   std::vector<double> laplacian, divergence;
 };
 
@@ -45,13 +46,15 @@ void build(FlatTank& t) {
   search.build(t.P, radius, t.candidates);
   t.pairs.compute(t.P, t.candidates, t.kernel);
   FreeSurfaceDetector().detect(t.P, t.pairs, t.kernel, lattice_kernel_sum(t.kernel, full.dx));
-  ConventionalOperators(t.kernel.h()).laplacian_coefficients(OperatorContext{t.P, t.pairs}, t.laplacian);
+  t.operators.laplacian_coefficients(OperatorContext{t.P, t.pairs}, t.laplacian);
   // A small divergence everywhere, so that the right-hand side is not zero.
   t.divergence.assign(t.P.size(), 0.0);
   for (std::size_t i = 0; i < t.P.n_fluid; ++i) t.divergence[i] = 0.01 * std::sin(37.0 * t.P.x[i] + 11.0 * t.P.y[i]);
 }
 
-PpeInputs inputs(const FlatTank& t) { return PpeInputs{t.P, t.pairs, t.laplacian, t.divergence.data(), 1e-3, 0.1, 0.0, -9.81}; }
+PpeInputs inputs(const FlatTank& t) {
+  return PpeInputs{t.P, t.pairs, t.laplacian.data(), t.operators, t.divergence.data(), 1e-3, 0.1, 0.0, -9.81};
+}
 
 // Entry (row of i, column of particle j), 0 if absent.
 double entry(const PpeSystem& s, std::size_t i, std::size_t j) {

@@ -14,16 +14,10 @@ constexpr double kMinEigenvalue = 0.2;
 void ConventionalOperators::laplacian_coefficients(const OperatorContext& ctx, std::vector<double>& c) const {
   const std::size_t n = ctx.particles.size();
   const NeighbourList& list = ctx.list;
-  const PairGeometry& pg = ctx.pairs;
   if (c.size() < list.offset[n]) c.resize(list.index.size());
-  const double vol = ctx.particles.volume();
-  const double eta2 = eta2_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      const double r2 = pg.rx[k] * pg.rx[k] + pg.ry[k] * pg.ry[k];
-      c[k] = -2.0 * vol * pg.f[k] * r2 / (r2 + eta2);
-    }
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c[k] = laplacian_coefficient(ctx, i, k);
 }
 
 void ConventionalOperators::prepare_gradient(const OperatorContext& ctx) {
@@ -32,15 +26,19 @@ void ConventionalOperators::prepare_gradient(const OperatorContext& ctx) {
   const PairGeometry& pg = ctx.pairs;
   const double vol = ctx.particles.volume();
   l_xx_.resize(nf); l_xy_.resize(nf); l_yy_.resize(nf);
+  const double* x = ctx.particles.x.data();
+  const double* y = ctx.particles.y.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     // M = sum_j V_j (r_j - r_i) (x) grad_i W_ij = -sum_j V_j F_ij r_ij (x) r_ij
     double mxx = 0.0, mxy = 0.0, myy = 0.0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+      const std::uint32_t j = list.index[k];
+      const double rx = x[i] - x[j], ry = y[i] - y[j];
       const double a = -vol * pg.f[k];
-      mxx += a * pg.rx[k] * pg.rx[k];
-      mxy += a * pg.rx[k] * pg.ry[k];
-      myy += a * pg.ry[k] * pg.ry[k];
+      mxx += a * rx * rx;
+      mxy += a * rx * ry;
+      myy += a * ry * ry;
     }
     const double det = mxx * myy - mxy * mxy;
     const double half_trace = 0.5 * (mxx + myy);
@@ -58,14 +56,17 @@ void ConventionalOperators::gradient(const OperatorContext& ctx, const double* f
   const NeighbourList& list = ctx.list;
   const PairGeometry& pg = ctx.pairs;
   const double vol = ctx.particles.volume();
+  const double* x = ctx.particles.x.data();
+  const double* y = ctx.particles.y.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     double sx = 0.0, sy = 0.0;
     const double fi = f[i];
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      const double d = (f[list.index[k]] - fi) * pg.f[k];
-      sx += d * pg.rx[k];
-      sy += d * pg.ry[k];
+      const std::uint32_t j = list.index[k];
+      const double d = (f[j] - fi) * pg.f[k];
+      sx += d * (x[i] - x[j]);
+      sy += d * (y[i] - y[j]);
     }
     gx[i] = vol * (l_xx_[i] * sx + l_xy_[i] * sy);
     gy[i] = vol * (l_xy_[i] * sx + l_yy_[i] * sy);
@@ -78,29 +79,27 @@ void ConventionalOperators::divergence(const OperatorContext& ctx, const double*
   const NeighbourList& list = ctx.list;
   const PairGeometry& pg = ctx.pairs;
   const double vol = ctx.particles.volume();
+  const double* x = ctx.particles.x.data();
+  const double* y = ctx.particles.y.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     double s = 0.0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
-      s += pg.f[k] * ((u[j] - u[i]) * pg.rx[k] + (v[j] - v[i]) * pg.ry[k]);
+      s += pg.f[k] * ((u[j] - u[i]) * (x[i] - x[j]) + (v[j] - v[i]) * (y[i] - y[j]));
     }
     div[i] = vol * s;
   }
 }
 
-void ConventionalOperators::pair_weights(const OperatorContext& ctx, std::size_t i, double* gx, double* gy, double* dx,
-                                         double* dy) const {
+void ConventionalOperators::gradient_weights(const OperatorContext& ctx, std::size_t i, double* gx, double* gy) const {
   const NeighbourList& list = ctx.list;
-  const PairGeometry& pg = ctx.pairs;
-  const double vol = ctx.particles.volume();
   for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
     const std::size_t o = k - list.begin(i);
-    const double ax = vol * pg.f[k] * pg.rx[k], ay = vol * pg.f[k] * pg.ry[k];
+    double ax, ay;
+    divergence_weight(ctx, i, k, ax, ay);
     gx[o] = l_xx_[i] * ax + l_xy_[i] * ay;
     gy[o] = l_xy_[i] * ax + l_yy_[i] * ay;
-    dx[o] = ax;
-    dy[o] = ay;
   }
 }
 

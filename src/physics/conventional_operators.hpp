@@ -32,7 +32,15 @@ class ConventionalOperators {
  public:
   explicit ConventionalOperators(double h) : eta2_(0.01 * h * h) {}
 
-  // Per-pair Laplacian coefficients c_ij (indexed like the neighbour list; >= 0).
+  // The Laplacian coefficient c_ij of pair k (of row i) at the current pair geometry. The time
+  // loop forms it where it is used rather than storing it (8 bytes a candidate slot).
+  double laplacian_coefficient(const OperatorContext& ctx, std::size_t i, std::uint32_t k) const {
+    const std::uint32_t j = ctx.list.index[k];
+    const double rx = ctx.particles.x[i] - ctx.particles.x[j], ry = ctx.particles.y[i] - ctx.particles.y[j];
+    const double r2 = rx * rx + ry * ry;
+    return -2.0 * ctx.particles.volume() * ctx.pairs.f[k] * r2 / (r2 + eta2_);
+  }
+  // All of them, indexed like the neighbour list (>= 0).
   void laplacian_coefficients(const OperatorContext& ctx, std::vector<double>& c) const;
   // Computes the gradient correction matrices at the current pair geometry; gradient() uses them.
   void prepare_gradient(const OperatorContext& ctx);
@@ -40,10 +48,16 @@ class ConventionalOperators {
   void gradient(const OperatorContext& ctx, const double* f, double* gx, double* gy) const;
   // Divergence of (u, v) on fluid particles.
   void divergence(const OperatorContext& ctx, const double* u, const double* v, double* div) const;
-  // The same operators as weights per pair of fluid particle i (grad f_i = sum_k (gx_k, gy_k)
-  // (f_j - f_i), div u_i = sum_k (dx_k, dy_k) . (u_j - u_i), k over i's neighbour list), for
-  // schemes that mix them with others; the gradient's needs prepare_gradient().
-  void pair_weights(const OperatorContext& ctx, std::size_t i, double* gx, double* gy, double* dx, double* dy) const;
+  // The gradient as weights per pair of fluid particle i (grad f_i = sum_k (gx_k, gy_k) (f_j - f_i),
+  // k over i's neighbour list), for schemes that mix it with others; needs prepare_gradient().
+  void gradient_weights(const OperatorContext& ctx, std::size_t i, double* gx, double* gy) const;
+  // The divergence's weight of pair k of row i (div u_i = sum_k (dx_k, dy_k) . (u_j - u_i)).
+  void divergence_weight(const OperatorContext& ctx, std::size_t i, std::uint32_t k, double& dx, double& dy) const {
+    const std::uint32_t j = ctx.list.index[k];
+    const double vol = ctx.particles.volume();
+    dx = vol * ctx.pairs.f[k] * (ctx.particles.x[i] - ctx.particles.x[j]);
+    dy = vol * ctx.pairs.f[k] * (ctx.particles.y[i] - ctx.particles.y[j]);
+  }
 
  private:
   double eta2_;

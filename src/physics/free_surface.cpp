@@ -44,7 +44,7 @@ void FreeSurfaceDetector::detect(Particles& particles, const PairGeometry& pairs
       ++n_inside;
       if (j < nf && candidate_[j]) ++n_candidates;
       // Direction from i to j.
-      const double dx = -pairs.rx[k], dy = -pairs.ry[k];
+      const double dx = -(particles.x[i] - particles.x[j]), dy = -(particles.y[i] - particles.y[j]);
       // Quadrants of the local x/y axes: [0,90), [90,180), [180,270), [270,360) degrees.
       const unsigned qa = dy >= 0.0 ? (dx > 0.0 ? 0u : 1u) : (dx < 0.0 ? 2u : 3u);
       // Quadrants bounded by y = x and y = -x: right, up, left, down.

@@ -35,12 +35,15 @@ struct RowMoments {
   Eigen::Matrix<double, 9, 9> a;
 };
 
-void row_moments(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, RowMoments& m) {
+void row_moments(const Particles& P, const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h,
+                 RowMoments& m) {
   const std::uint32_t b = list.begin(i), e = list.end(i);
   m.basis.resize(e - b);
   m.a.setZero();
   for (std::uint32_t k = b; k < e; ++k) {
-    const Vec9& p = m.basis[k - b] = basis<9>(-pg.rx[k] / h, -pg.ry[k] / h);  // d_ij = r_j - r_i
+    const std::uint32_t j = list.index[k];
+    // d_ij = r_j - r_i, written as -(r_i - r_j): the same value to the last bit.
+    const Vec9& p = m.basis[k - b] = basis<9>(-(P.x[i] - P.x[j]) / h, -(P.y[i] - P.y[j]) / h);
     const Vec9 wp = pg.w[k] * p;
     // a += w p p^T, its lower triangle only: the LDLT reads nothing else.
     for (int c = 0; c < 9; ++c)
@@ -109,17 +112,17 @@ void QuadraticFitOperators::mark_surface_band(const OperatorContext& ctx) {
   }
 }
 
-void QuadraticFitOperators::prepare(const OperatorContext& ctx, const ConventionalOperators& conventional,
-                                    const std::vector<double>& conventional_laplacian) {
+void QuadraticFitOperators::prepare(const OperatorContext& ctx, const ConventionalOperators& conventional) {
   const Particles& P = ctx.particles;
   const NeighbourList& list = ctx.list;
   const PairGeometry& pg = ctx.pairs;
   const std::size_t nf = P.n_fluid, pairs = list.index.size();
   // Grown, never cleared: every fluid row's pairs are written below, and nothing reads the
   // wall rows' slots or those past a row's end.
-  for (auto* a : {&gx_, &gy_, &dx_, &dy_, &lap_})
+  for (auto* a : {&gx_, &gy_, &lap_})
     if (a->size() < pairs) a->resize(pairs);
   fit_.assign(nf, Fit::second_order);
+  conventional_ = &conventional;
   mark_surface_band(ctx);
   const double h = h_;
   std::size_t fallbacks = 0;
@@ -131,18 +134,16 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
     double* lap = lap_.data() + b;
     if (!band_[i]) {
       thread_local RowMoments moments;
-      row_moments(list, pg, i, h, moments);
+      row_moments(P, list, pg, i, h, moments);
       if (taylor_fit<5>(list, pg, i, h, moments, gx, gy, lap)) {
         taylor_fit<9>(list, pg, i, h, moments, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
-        std::copy(gx, gx + (e - b), dx_.data() + b);
-        std::copy(gy, gy + (e - b), dy_.data() + b);
         continue;
       }
     }
     fit_[i] = band_[i] ? Fit::surface_band : Fit::ill_conditioned;
     if (!band_[i]) ++fallbacks;
-    conventional.pair_weights(ctx, i, gx, gy, dx_.data() + b, dy_.data() + b);
-    std::copy(conventional_laplacian.begin() + b, conventional_laplacian.begin() + e, lap);
+    conventional.gradient_weights(ctx, i, gx, gy);
+    for (std::uint32_t k = b; k < e; ++k) lap[k - b] = conventional.laplacian_coefficient(ctx, i, k);
   }
   fallbacks_ = fallbacks;
 }
@@ -167,9 +168,21 @@ void QuadraticFitOperators::divergence(const OperatorContext& ctx, const double*
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < ctx.particles.n_fluid; ++i) {
     double s = 0.0;
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      const std::uint32_t j = list.index[k];
-      s += dx_[k] * (u[j] - u[i]) + dy_[k] * (v[j] - v[i]);
+    // A fitted row's divergence weights are its gradient weights; the others take the
+    // conventional divergence (uncorrected), formed pair by pair rather than stored.
+    if (fit_[i] == Fit::second_order) {
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::uint32_t j = list.index[k];
+        s += gx_[k] * (u[j] - u[i]) + gy_[k] * (v[j] - v[i]);
+      }
+    } else {
+      const ConventionalOperators& conventional = *conventional_;
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::uint32_t j = list.index[k];
+        double dx, dy;
+        conventional.divergence_weight(ctx, i, k, dx, dy);
+        s += dx * (u[j] - u[i]) + dy * (v[j] - v[i]);
+      }
     }
     div[i] = s;
   }

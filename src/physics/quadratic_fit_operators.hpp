@@ -45,9 +45,8 @@ class QuadraticFitOperators {
 
   // Fits every fluid particle at the current pair geometry and free-surface flags. The surface
   // band and the particles whose fit is rejected take the conventional operators: `conventional`
-  // with its gradient prepared, and its per-pair Laplacian coefficients.
-  void prepare(const OperatorContext& ctx, const ConventionalOperators& conventional,
-               const std::vector<double>& conventional_laplacian);
+  // with its gradient prepared.
+  void prepare(const OperatorContext& ctx, const ConventionalOperators& conventional);
 
   const std::vector<double>& laplacian_coefficients() const { return lap_; }
   void gradient(const OperatorContext& ctx, const double* f, double* gx, double* gy) const;
@@ -61,7 +60,8 @@ class QuadraticFitOperators {
   void mark_surface_band(const OperatorContext& ctx);
 
   double h_;
-  std::vector<double> gx_, gy_, dx_, dy_, lap_;  // per pair: gradient, divergence, Laplacian
+  std::vector<double> gx_, gy_, lap_;  // per pair: gradient (and a fitted row's divergence), Laplacian
+  const ConventionalOperators* conventional_ = nullptr;  // the last prepare()'s, for the unfitted rows
   std::vector<Fit> fit_;
   std::vector<std::uint8_t> band_, next_band_;
   std::size_t fallbacks_ = 0;

@@ -33,8 +33,9 @@ void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
       const double q = pg.w[k] * inv_wdx;
       const double q2 = q * q;
       const double a = (1.0 + R * q2 * q2) * pg.f[k];
-      cx += a * pg.rx[k]; cy += a * pg.ry[k];
-      nx += pg.f[k] * pg.rx[k]; ny += pg.f[k] * pg.ry[k];
+      const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
+      cx += a * rx; cy += a * ry;
+      nx += pg.f[k] * rx; ny += pg.f[k] * ry;
     }
     const double speed = std::max(std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]), speed_floor);
     const double D = params_.coefficient * h_ * speed * dt;

@@ -11,8 +11,8 @@ TurbulenceModel parse_turbulence_model(const std::string& name) {
   throw std::invalid_argument("unknown turbulence model '" + name + "' (expected \"none\" or \"sps\")");
 }
 
-void ViscousAcceleration::compute(const OperatorContext& ctx, const ConventionalOperators& ops,
-                                  const std::vector<double>& c, double* ax, double* ay) {
+void ViscousAcceleration::compute(const OperatorContext& ctx, const ConventionalOperators& ops, double* ax,
+                                  double* ay) {
   const Particles& P = ctx.particles;
   const NeighbourList& list = ctx.list;
   const std::size_t nf = P.n_fluid;
@@ -35,8 +35,9 @@ void ViscousAcceleration::compute(const OperatorContext& ctx, const Conventional
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
       const double nu_ij = nu + 0.5 * (nu_t_[i] + (j < nf ? nu_t_[j] : nu_t_[i]));
-      su += nu_ij * c[k] * (P.u[j] - P.u[i]);
-      sv += nu_ij * c[k] * (P.v[j] - P.v[i]);
+      const double c = ops.laplacian_coefficient(ctx, i, k);
+      su += nu_ij * c * (P.u[j] - P.u[i]);
+      sv += nu_ij * c * (P.v[j] - P.v[i]);
     }
     ax[i] = su;
     ay[i] = sv;

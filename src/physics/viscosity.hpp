@@ -26,10 +26,10 @@ class ViscousAcceleration {
  public:
   explicit ViscousAcceleration(ViscosityParameters params) : params_(params) {}
 
-  // Writes the viscous acceleration of every fluid particle into (ax, ay). Needs the Laplacian
-  // coefficients c of the current pairs and, for the SPS model, the gradient correction prepared.
-  void compute(const OperatorContext& ctx, const ConventionalOperators& ops, const std::vector<double>& c,
-               double* ax, double* ay);
+  // Writes the viscous acceleration of every fluid particle into (ax, ay), with the conventional
+  // Laplacian's coefficients of the current pairs; for the SPS model the gradient correction
+  // must be prepared.
+  void compute(const OperatorContext& ctx, const ConventionalOperators& ops, double* ax, double* ay);
   bool active() const { return params_.nu > 0.0 || params_.model != TurbulenceModel::laminar; }
   bool needs_gradient() const { return params_.model == TurbulenceModel::sps; }
 

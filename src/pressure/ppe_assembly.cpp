@@ -9,6 +9,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
   const Particles& P = in.particles;
   const NeighbourList& list = in.pairs.neighbours;
   const PairGeometry& pg = in.pairs;
+  const OperatorContext ctx{P, pg};
   const std::size_t n = P.size(), nf = P.n_fluid;
   const double rho0 = P.density;
 
@@ -61,7 +62,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
     double diag = 0.0, rhs = 0.0;
     if (i < nf) {
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        const double c = in.laplacian[k];
+        const double c = in.laplacian ? in.laplacian[k] : in.conventional.laplacian_coefficient(ctx, i, k);
         diag += c;
         const std::uint32_t rj = row_of_[list.index[k]];
         if (rj != no_row) { col[len] = rj; val[len] = -c; ++len; }
@@ -81,8 +82,9 @@ void PpeSystem::assemble(const PpeInputs& in) {
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const double w = pg.w[k] * inv_s;
-        rhs += rho0 * w * (gx * pg.rx[k] + gy * pg.ry[k]);
-        const std::uint32_t rj = row_of_[list.index[k]];
+        const std::uint32_t j = list.index[k];
+        rhs += rho0 * w * (gx * (P.x[i] - P.x[j]) + gy * (P.y[i] - P.y[j]));
+        const std::uint32_t rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
       }
     }

@@ -21,6 +21,7 @@
 
 #include "core/neighbour_search.hpp"
 #include "core/particles.hpp"
+#include "physics/conventional_operators.hpp"
 #include "physics/pair_geometry.hpp"
 #include "pressure/sparse_matrix.hpp"
 
@@ -29,7 +30,10 @@ namespace isph {
 struct PpeInputs {
   const Particles& particles;  // free_surface and density_ratio valid at the current positions
   const PairGeometry& pairs;           // the interacting pairs (pairs.neighbours)
-  const std::vector<double>& laplacian;  // per-pair Laplacian coefficients c_ij
+  // Per-pair Laplacian coefficients c_ij, indexed like pairs.neighbours (the cq scheme's fits);
+  // nullptr: the conventional ones, formed pair by pair by `conventional` as the rows are built.
+  const double* laplacian;
+  const ConventionalOperators& conventional;
   const double* divergence;              // div u* on fluid particles
   double dt;
   double alpha;

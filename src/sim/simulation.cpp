@@ -148,9 +148,8 @@ StepReport Simulation::step() {
   compute_pairs(true);
   auto t0 = clock_type::now();
   if (viscosity_.active()) {
-    ops_.laplacian_coefficients(ctx, lap_);
     if (viscosity_.needs_gradient()) ops_.prepare_gradient(ctx);
-    viscosity_.compute(ctx, ops_, lap_, lu_.data(), lv_.data());
+    viscosity_.compute(ctx, ops_, lu_.data(), lv_.data());
   } else {
     std::fill(lu_.begin(), lu_.end(), 0.0);
     std::fill(lv_.begin(), lv_.end(), 0.0);
@@ -181,18 +180,17 @@ StepReport Simulation::step() {
   t0 = clock_type::now();
   detect_free_surface();
   hydrostatic_.compute(P, gy);
-  ops_.laplacian_coefficients(ctx, lap_);
   ops_.prepare_gradient(ctx);
   if (cq_scheme_) {
-    cq_.prepare(ctx, ops_, lap_);
+    cq_.prepare(ctx, ops_);
     cq_.divergence(ctx, us_.data(), vs_.data(), div_.data());
     report.operator_fallbacks = cq_.fallback_count();
   } else {
     ops_.divergence(ctx, us_.data(), vs_.data(), div_.data());
   }
   timings_.operators += seconds_since(t0);
-  const std::vector<double>& laplacian = cq_scheme_ ? cq_.laplacian_coefficients() : lap_;
-  PpeInputs in{P, pairs_, laplacian, div_.data(), dt, config_.alpha, 0.0, gy};
+  const double* laplacian = cq_scheme_ ? cq_.laplacian_coefficients().data() : nullptr;
+  PpeInputs in{P, pairs_, laplacian, ops_, div_.data(), dt, config_.alpha, 0.0, gy};
   if (config_.surface_density_reference) {
     fill_density_reference();
     in.density_reference = density_reference_.data();
