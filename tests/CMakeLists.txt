@@ -47,3 +47,4 @@ set_tests_properties(cli_generate_train PROPERTIES TIMEOUT 600)
 add_test(NAME cli_validation_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_validation_report.sh ${CMAKE_SOURCE_DIR}/tools $<TARGET_FILE:isph>)
 # The longest test: started first, beside the others.
 set_tests_properties(cli_validation_report PROPERTIES TIMEOUT 900 COST 10000)
+add_test(NAME tools_gauge_error_bands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_gauge_error_bands.sh ${CMAKE_SOURCE_DIR}/tools)

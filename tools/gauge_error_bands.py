@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Where in frequency a wave gauge's error against its analytical column lies.
+
+usage: gauge_error_bands.py RUN_DIR [--gauge NAME] [--edges-hz 0,0.5,1,2,4,10] [--t0 T] [--t1 T]
+
+For each gauge of RUN_DIR/probes.csv that has an analytical column (or the one named), prints the
+Eq. (23) error, rms(num - ana) / max|ana| over the samples in [t0, t1], and splits it over
+frequency bands: for each band, the rms of the analytical signal, of the numerical one and of
+their difference, all in % of max|ana|. The squares of the band differences add up to the square
+of the Eq. (23) error (Parseval). A band where the numerical signal carries more than the
+analytical one holds content the linear reference has none of: harmonics of a nonlinear wave, or
+noise. Samples must be evenly spaced (the probes' sample_interval; a last sample at the
+run's end time, off that grid, is left out).
+Run with Debian's interpreter (/usr/bin/python3), which sees python3-numpy.
+"""
+import argparse
+import os
+import sys
+
+from plotting import np
+
+
+def band_split(t, num, ana, edges_hz):
+    """Rows (lo, hi, ana rms, num rms, difference rms), in the signals' units, and the total error rms."""
+    dt = np.diff(t)
+    if len(t) < 8 or np.max(np.abs(dt - np.median(dt))) > 1e-3 * np.median(dt):
+        raise ValueError("the samples must be at least 8 and evenly spaced")
+    freq = np.fft.rfftfreq(len(t), np.median(dt))
+    spectra = {name: np.fft.rfft(s) for name, s in (("ana", ana), ("num", num), ("diff", num - ana))}
+    rows = []
+    for lo, hi in zip(edges_hz[:-1], edges_hz[1:]):
+        keep = (freq >= lo) & (freq < hi)
+        rms = {}
+        for name, spectrum in spectra.items():
+            band = np.where(keep, spectrum, 0.0)
+            rms[name] = float(np.sqrt(np.mean(np.fft.irfft(band, len(t)) ** 2)))
+        rows.append((lo, hi, rms["ana"], rms["num"], rms["diff"]))
+    return rows, float(np.sqrt(np.mean((num - ana) ** 2)))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("run")
+    parser.add_argument("--gauge", help="one gauge (default: every gauge with an analytical column)")
+    parser.add_argument("--edges-hz", default="0,0.5,1,2,4,10", help="band edges in Hz; the last band runs to the Nyquist frequency")
+    parser.add_argument("--t0", type=float, default=-np.inf)
+    parser.add_argument("--t1", type=float, default=np.inf)
+    args = parser.parse_args()
+    path = os.path.join(args.run, "probes.csv")
+    if not os.path.exists(path):
+        sys.exit(f"error: {path} does not exist (is {args.run} a run directory?)")
+    try:
+        edges = [float(e) for e in args.edges_hz.split(",")]
+    except ValueError:
+        sys.exit(f"error: --edges-hz must be numbers separated by commas, not '{args.edges_hz}'")
+    if len(edges) < 2 or any(b <= a for a, b in zip(edges, edges[1:])) or edges[0] < 0:
+        sys.exit("error: --edges-hz must be at least two increasing, non-negative frequencies")
+    probes = np.genfromtxt(path, delimiter=",", names=True)
+    names = probes.dtype.names
+    gauges = [n for n in names if n + "_analytical" in names]
+    if args.gauge:
+        if args.gauge not in gauges:
+            sys.exit(f"error: {path} has no gauge '{args.gauge}' with an analytical column (it has: {', '.join(gauges) or 'none'})")
+        gauges = [args.gauge]
+    if not gauges:
+        sys.exit(f"error: {path} has no gauge with an analytical column")
+    t = probes["time"]
+    window = (t >= args.t0) & (t <= args.t1)
+    # A run's last sample falls at its end time, off the sampling grid when the end is not a
+    # multiple of the interval: left out.
+    if len(t) > 2 and t[-1] - t[-2] < 0.999 * (t[-2] - t[-3]):
+        window[-1] = False
+    for g in gauges:
+        num, ana = probes[g][window], probes[g + "_analytical"][window]
+        if not (np.all(np.isfinite(num)) and np.all(np.isfinite(ana))):
+            sys.exit(f"error: gauge {g} has non-finite samples in the window")
+        scale = np.max(np.abs(ana))
+        if scale == 0.0:
+            sys.exit(f"error: the analytical column of gauge {g} is zero in the window: Eq. (23) is undefined")
+        try:
+            rows, total = band_split(t[window], num, ana, edges + [np.inf])
+        except ValueError as e:
+            sys.exit(f"error: {path}: {e}")
+        print(f"{g}: Eq. (23) error {100 * total / scale:.2f} % over t in [{t[window][0]:g}, {t[window][-1]:g}] s")
+        print("  band [Hz]        analytical  numerical  difference   (rms, % of max|analytical|)")
+        for lo, hi, a, n, d in rows:
+            label = f"[{lo:g}, {hi:g})" if np.isfinite(hi) else f"[{lo:g}, Nyquist]"
+            print(f"  {label:<16} {100 * a / scale:9.2f}  {100 * n / scale:9.2f}  {100 * d / scale:10.2f}")
+
+
+if __name__ == "__main__":
+    main()
