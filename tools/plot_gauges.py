@@ -3,9 +3,13 @@
 against its analytical one where the run has them (sloshing, solitary wave).
 
 usage: plot_gauges.py RUN_DIR
-writes RUN_DIR/gauges.png and RUN_DIR/profiles/*.png.
+       plot_gauges.py --out OUT.png [--gauge NAME] RUN_DIR[=LABEL] RUN_DIR[=LABEL] ...
+One run: writes RUN_DIR/gauges.png and RUN_DIR/profiles/*.png. Several runs (the same case):
+overlays each gauge (or the one named) of every run on the first run's analytical column in
+OUT.png, with each run's Eq. (23) error from its summary.json in the legend.
 Run with Debian's interpreter (/usr/bin/python3), which sees python3-matplotlib.
 """
+import argparse
 import glob
 import json
 import os
@@ -14,21 +18,61 @@ import sys
 from plotting import np, plt
 
 
-def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    run = sys.argv[1]
+def load(run):
+    """The run's probes and its gauges' Eq. (23) errors (from summary.json, where there is one)."""
     path = os.path.join(run, "probes.csv")
     if not os.path.exists(path):
         sys.exit(f"error: {path} does not exist (is {run} a run directory?)")
     probes = np.genfromtxt(path, delimiter=",", names=True)
-    gauges = [n for n in probes.dtype.names if n + "_analytical" in probes.dtype.names]
-    if not gauges:
-        sys.exit(f"error: {path} has no gauge with an analytical column")
     errors = {}
     summary = os.path.join(run, "summary.json")
     if os.path.exists(summary):
         errors = {k: v.get("error") for k, v in json.load(open(summary)).get("elevation_errors", {}).items()}
+    return probes, errors
+
+
+def compare(runs, out, only):
+    """Each gauge of every run in one panel, over the first run's analytical column."""
+    loaded = [(label,) + load(run) for run, label in runs]
+    names = loaded[0][1].dtype.names
+    gauges = [n for n in names if n + "_analytical" in names and (only is None or n == only)]
+    if not gauges:
+        sys.exit(f"error: {runs[0][0]} has no gauge {'named ' + only + ' ' if only else ''}with an analytical column")
+    fig, axes = plt.subplots(len(gauges), 1, figsize=(11, 3.0 * len(gauges)), squeeze=False)
+    for ax, g in zip(axes[:, 0], gauges):
+        first = loaded[0][1]
+        ax.plot(first["time"], first[g + "_analytical"], "k--", lw=1.0, label="analytical")
+        for k, (label, probes, errors) in enumerate(loaded):
+            if g not in probes.dtype.names:
+                sys.exit(f"error: run '{label}' has no gauge {g}")
+            err = errors.get(g)
+            ax.plot(probes["time"], probes[g], color=f"C{k}", lw=0.9,
+                    label=label + (f" (Eq. 23 error {100 * err:.1f} %)" if err is not None else ""))
+        ax.set_title(g)
+        ax.set_ylabel("elevation [m]")
+        ax.legend(loc="upper right", fontsize=8)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+", metavar="RUN_DIR[=LABEL]")
+    ap.add_argument("--out", help="the comparison figure (needed with several runs)")
+    ap.add_argument("--gauge", help="only this gauge in the comparison")
+    a = ap.parse_args()
+    if len(a.runs) > 1 or a.out:
+        if not a.out:
+            sys.exit("error: several runs need --out OUT.png")
+        compare([(r.split("=", 1) + [os.path.basename(os.path.normpath(r))])[:2] for r in a.runs], a.out, a.gauge)
+        return
+    run = a.runs[0]
+    probes, errors = load(run)
+    gauges = [n for n in probes.dtype.names if n + "_analytical" in probes.dtype.names]
+    if not gauges:
+        sys.exit(f"error: {os.path.join(run, 'probes.csv')} has no gauge with an analytical column")
     fig, axes = plt.subplots(len(gauges), 1, figsize=(10, 2.6 * len(gauges)), squeeze=False)
     for ax, g in zip(axes[:, 0], gauges):
         ax.plot(probes["time"], probes[g], label="ISPH")
