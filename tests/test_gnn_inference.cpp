@@ -242,6 +242,45 @@ TEST(GnnInference, SameBitsOnEveryThreadCount) {
   EXPECT_TRUE(same_bits(out[0], out[2]));
 }
 
+TEST(GnnGraph, MatchesABruteForceSearchOnEveryThreadCount) {
+  // Every row: the other points closer than r0, by index, weighted r0/r - 1 (divided by the row's
+  // sum when normalised), exactly as a brute-force double loop writes them; and the same arrays
+  // from 1, 2 and 3 threads (the rows are built in parallel).
+  const Points pts = jittered_lattice(40, 30, kDx, 12);
+  const double r0 = 1.7 * kDx;
+  for (const bool normalised : {false, true}) {
+    GnnGraph expected;
+    expected.nodes = pts.size();
+    expected.offset.assign(1, 0);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      std::vector<std::pair<std::uint32_t, float>> row;
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        const double dx = pts.x[i] - pts.x[j], dy = pts.y[i] - pts.y[j], r2 = dx * dx + dy * dy;
+        if (j != i && r2 < r0 * r0 && r2 > 0.0)
+          row.emplace_back(static_cast<std::uint32_t>(j), static_cast<float>(r0 / std::sqrt(r2) - 1.0));
+      }
+      double sum = 0.0;
+      for (const auto& e : row) sum += e.second;
+      const double scale = normalised && sum > 0.0 ? 1.0 / sum : 1.0;
+      for (const auto& e : row) {
+        expected.column.push_back(e.first);
+        expected.weight.push_back(static_cast<float>(e.second * scale));
+      }
+      expected.offset.push_back(static_cast<std::uint32_t>(expected.column.size()));
+    }
+    ASSERT_GT(expected.edges(), 4 * pts.size());
+    for (const int t : {1, 2, 3}) {
+      const ThreadCount threads(t);
+      GnnGraph g;
+      build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), r0, normalised, g);
+      EXPECT_EQ(g.nodes, expected.nodes);
+      EXPECT_EQ(g.offset, expected.offset) << t << " threads";
+      EXPECT_EQ(g.column, expected.column) << t << " threads";
+      EXPECT_TRUE(same_bits(g.weight, expected.weight)) << t << " threads";
+    }
+  }
+}
+
 TEST(GnnInference, SameBitsFromEveryKernelVariant) {
   // The AVX2 and AVX-512 builds of the per-node kernels must round exactly as the generic one.
   const GnnModel model = random_model(GnnArchitecture{}, 14);
