@@ -3,6 +3,8 @@
 # a numerical one that adds 4 mm at 3 Hz and 2 mm at 6 Hz (whole periods over the 20 s record).
 # The Eq. (23) error is then sqrt(4^2/2 + 2^2/2) / 50 = 6.32 %, all of it in the [2, 4) and
 # [4, 10) Hz bands: 4/sqrt(2)/50 = 5.66 % and 2/sqrt(2)/50 = 2.83 %, none in [0.5, 1).
+# A right-wall gauge whose error repeats the 3 Hz part and reverses the 6 Hz part correlates
+# +1 and -1 with the left wall's in those bands (--correlate).
 # Also: a run directory without probes.csv and bad band edges each give one message and exit 1.
 set -euo pipefail
 tools=$1
@@ -14,13 +16,15 @@ import sys, numpy as np
 t = np.arange(0, 2001) * 0.01
 ana = 0.05 * np.sin(2 * np.pi * 0.7 * t)
 num = ana + 0.004 * np.sin(2 * np.pi * 3 * t) + 0.002 * np.sin(2 * np.pi * 6 * t)
+right_ana = -ana
+right = right_ana + 0.004 * np.sin(2 * np.pi * 3 * t) - 0.002 * np.sin(2 * np.pi * 6 * t)
 with open(sys.argv[1], "w") as f:
-    f.write("time,left_wall,left_wall_analytical,left_wall_pressure\n")
-    for row in zip(t, num, ana, num):
+    f.write("time,left_wall,left_wall_analytical,right_wall,right_wall_analytical,left_wall_pressure\n")
+    for row in zip(t, num, ana, right, right_ana, num):
         f.write(",".join(f"{v:.12g}" for v in row) + "\n")
 PY
 # The 2001st sample closes the 20th second; leave it out so that every wave has whole periods.
-/usr/bin/python3 "$tools/gauge_error_bands.py" "$work/run" --t1 19.995 > "$work/out.txt"
+/usr/bin/python3 "$tools/gauge_error_bands.py" "$work/run" --gauge left_wall --t1 19.995 --correlate right_wall > "$work/out.txt"
 cat "$work/out.txt"
 check() {  # label expected column
   got=$(awk -v l="$1" -v c="$3" 'index($0, l) == 3 {print $(c)}' "$work/out.txt")
@@ -33,6 +37,9 @@ check '[0.5, 1)' 0.00 5
 check '[2, 4)' 5.66 5
 check '[4, 10)' 2.83 5
 check '[0.5, 1)' 70.71 3   # the analytical wave's rms, 50/sqrt(2) mm
+check '[2, 4)' 1.00 6
+check '[4, 10)' -1.00 6
+awk 'index($0, "[0.5, 1)") == 3 { exit !($6 == "-") }' "$work/out.txt" || { echo "a band without error shows a correlation"; exit 1; }
 mkdir -p "$work/empty"
 if /usr/bin/python3 "$tools/gauge_error_bands.py" "$work/empty" 2> "$work/err.txt"; then echo "a run without probes.csv was accepted"; exit 1; fi
 grep -q 'probes.csv does not exist' "$work/err.txt"

@@ -2,6 +2,7 @@
 """Where in frequency a wave gauge's error against its analytical column lies.
 
 usage: gauge_error_bands.py RUN_DIR [--gauge NAME] [--edges-hz 0,0.5,1,2,4,10] [--t0 T] [--t1 T]
+                            [--correlate NAME]
 
 For each gauge of RUN_DIR/probes.csv that has an analytical column (or the one named), prints the
 Eq. (23) error, rms(num - ana) / max|ana| over the samples in [t0, t1], and splits it over
@@ -9,7 +10,9 @@ frequency bands: for each band, the rms of the analytical signal, of the numeric
 their difference, all in % of max|ana|. The squares of the band differences add up to the square
 of the Eq. (23) error (Parseval). A band where the numerical signal carries more than the
 analytical one holds content the linear reference has none of: harmonics of a nonlinear wave, or
-noise. Samples must be evenly spaced (the probes' sample_interval; a last sample at the
+noise. --correlate NAME adds, per band, the correlation of the two gauges' errors (the gauge's and
+NAME's, band-passed): on the two walls of a sloshing tank a coherent standing wave's harmonics
+give errors of one sign (even harmonics) or opposite signs (odd ones), noise uncorrelated ones. Samples must be evenly spaced (the probes' sample_interval; a last sample at the
 run's end time, off that grid, is left out).
 Run with Debian's interpreter (/usr/bin/python3), which sees python3-numpy.
 """
@@ -18,6 +21,13 @@ import os
 import sys
 
 from plotting import np
+
+
+def band_pass(t, signal, lo, hi):
+    """The part of an evenly sampled signal with frequencies in [lo, hi) Hz."""
+    spectrum = np.fft.rfft(signal)
+    freq = np.fft.rfftfreq(len(t), np.median(np.diff(t)))
+    return np.fft.irfft(np.where((freq >= lo) & (freq < hi), spectrum, 0.0), len(t))
 
 
 def band_split(t, num, ana, edges_hz):
@@ -45,6 +55,7 @@ def main():
     parser.add_argument("--edges-hz", default="0,0.5,1,2,4,10", help="band edges in Hz; the last band runs to the Nyquist frequency")
     parser.add_argument("--t0", type=float, default=-np.inf)
     parser.add_argument("--t1", type=float, default=np.inf)
+    parser.add_argument("--correlate", metavar="NAME", help="another gauge: the correlation of the two errors per band")
     args = parser.parse_args()
     path = os.path.join(args.run, "probes.csv")
     if not os.path.exists(path):
@@ -64,6 +75,8 @@ def main():
         gauges = [args.gauge]
     if not gauges:
         sys.exit(f"error: {path} has no gauge with an analytical column")
+    if args.correlate and args.correlate not in [n for n in names if n + "_analytical" in names]:
+        sys.exit(f"error: {path} has no gauge '{args.correlate}' with an analytical column to correlate with")
     t = probes["time"]
     window = (t >= args.t0) & (t <= args.t1)
     # A run's last sample falls at its end time, off the sampling grid when the end is not a
@@ -82,10 +95,20 @@ def main():
         except ValueError as e:
             sys.exit(f"error: {path}: {e}")
         print(f"{g}: Eq. (23) error {100 * total / scale:.2f} % over t in [{t[window][0]:g}, {t[window][-1]:g}] s")
-        print("  band [Hz]        analytical  numerical  difference   (rms, % of max|analytical|)")
+        other = None
+        if args.correlate:
+            other = probes[args.correlate][window] - probes[args.correlate + "_analytical"][window]
+        print("  band [Hz]        analytical  numerical  difference   (rms, % of max|analytical|)"
+              + (f"   correlation with {args.correlate}'s error" if other is not None else ""))
         for lo, hi, a, n, d in rows:
             label = f"[{lo:g}, {hi:g})" if np.isfinite(hi) else f"[{lo:g}, Nyquist]"
-            print(f"  {label:<16} {100 * a / scale:9.2f}  {100 * n / scale:9.2f}  {100 * d / scale:10.2f}")
+            line = f"  {label:<16} {100 * a / scale:9.2f}  {100 * n / scale:9.2f}  {100 * d / scale:10.2f}"
+            if other is not None:
+                mine, theirs = band_pass(t[window], num - ana, lo, hi), band_pass(t[window], other, lo, hi)
+                # Bands without error (round-off, below 1e-6 of max|analytical|) have no correlation.
+                tiny = 1e-6 * scale
+                line += f"   {np.corrcoef(mine, theirs)[0, 1]:+.2f}" if min(np.std(mine), np.std(theirs)) > tiny else "   -"
+            print(line)
 
 
 if __name__ == "__main__":
