@@ -12,8 +12,9 @@ of the Eq. (23) error (Parseval). A band where the numerical signal carries more
 analytical one holds content the linear reference has none of: harmonics of a nonlinear wave, or
 noise. --correlate NAME adds, per band, the correlation of the two gauges' errors (the gauge's and
 NAME's, band-passed): on the two walls of a sloshing tank a coherent standing wave's harmonics
-give errors of one sign (even harmonics) or opposite signs (odd ones), noise uncorrelated ones. Samples must be evenly spaced (the probes' sample_interval; a last sample at the
-run's end time, off that grid, is left out).
+give errors of one sign (even harmonics) or opposite signs (odd ones), noise uncorrelated ones.
+Samples must be evenly spaced (the probes' sample_interval; a last sample at the run's end time,
+off that grid, is left out).
 Run with Debian's interpreter (/usr/bin/python3), which sees python3-numpy.
 """
 import argparse
@@ -35,16 +36,10 @@ def band_split(t, num, ana, edges_hz):
     dt = np.diff(t)
     if len(t) < 8 or np.max(np.abs(dt - np.median(dt))) > 1e-3 * np.median(dt):
         raise ValueError("the samples must be at least 8 and evenly spaced")
-    freq = np.fft.rfftfreq(len(t), np.median(dt))
-    spectra = {name: np.fft.rfft(s) for name, s in (("ana", ana), ("num", num), ("diff", num - ana))}
     rows = []
     for lo, hi in zip(edges_hz[:-1], edges_hz[1:]):
-        keep = (freq >= lo) & (freq < hi)
-        rms = {}
-        for name, spectrum in spectra.items():
-            band = np.where(keep, spectrum, 0.0)
-            rms[name] = float(np.sqrt(np.mean(np.fft.irfft(band, len(t)) ** 2)))
-        rows.append((lo, hi, rms["ana"], rms["num"], rms["diff"]))
+        rms = [float(np.sqrt(np.mean(band_pass(t, s, lo, hi) ** 2))) for s in (ana, num, num - ana)]
+        rows.append((lo, hi, *rms))
     return rows, float(np.sqrt(np.mean((num - ana) ** 2)))
 
 
