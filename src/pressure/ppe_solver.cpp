@@ -110,11 +110,15 @@ PpeSolveReport PpeSolver::solve(const PpeInputs& in, Particles& particles) {
   return report;
 }
 
-void PpeSolver::complete_from_fluid(Particles& particles) {
-  gather(particles);
+void PpeSolver::complete_and_scatter(Particles& particles) {
   if (params_.clamp_negative) clamp_fluid_tension(particles);
   else walls_from_fluid(particles);
   scatter(particles);
+}
+
+void PpeSolver::complete_from_fluid(Particles& particles) {
+  gather(particles);
+  complete_and_scatter(particles);
 }
 
 void PpeSolver::relax(Particles& particles, int sweeps) {
@@ -128,9 +132,7 @@ void PpeSolver::relax(Particles& particles, int sweeps) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < rows; ++i) x_[i] += (b[i] - r_[i]) / a.val[a.diag[i]];
   }
-  if (params_.clamp_negative) clamp_fluid_tension(particles);
-  else walls_from_fluid(particles);
-  scatter(particles);
+  complete_and_scatter(particles);
 }
 
 double PpeSolver::relative_residual(const Particles& particles) {

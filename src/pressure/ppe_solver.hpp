@@ -79,6 +79,9 @@ class PpeSolver {
   void scatter(Particles& particles) const;  // the particles' pressure from x_
   void clamp_fluid_tension(const Particles& particles);
   void walls_from_fluid(const Particles& particles);
+  // The rows x_ holds completed as the system prescribes (tension clamped where configured, or
+  // the walls of Eq. (20) from the fluid) and written back to the particles.
+  void complete_and_scatter(Particles& particles);
 
   PpeSolverParameters params_;
   PpeSystem system_;
