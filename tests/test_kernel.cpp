@@ -34,10 +34,10 @@ TEST(Kernel, GradientIsTheDerivative) {
   EXPECT_TRUE(std::isfinite(k.gradient_factor(1e-12)));
 }
 
-TEST(Kernel, BatchEvaluationRoundsAsTheScalarOne) {
-  // The pair geometry takes W and F from evaluate_inside_support(); the operators and the tests
-  // reason with value() and gradient_factor(). They must agree to the last bit, at random offsets
-  // and at the branch points (r = h, r -> 2h, r = 0).
+TEST(Kernel, BranchFreeEvaluationRoundsAsTheScalarOne) {
+  // The operators form W and F with value_inside_support() and gradient_factor_inside_support();
+  // the tests reason with value() and gradient_factor(). They must agree to the last bit, at
+  // random offsets and at the branch points (r = h, r -> 2h, r = 0).
   const CubicSpline2D k(0.013);
   std::vector<double> rx, ry;
   unsigned state = 12345;
@@ -51,15 +51,14 @@ TEST(Kernel, BatchEvaluationRoundsAsTheScalarOne) {
     rx.push_back(r);
     ry.push_back(0.0);
   }
-  std::vector<double> w(rx.size()), f(rx.size());
-  k.evaluate_inside_support(rx.data(), ry.data(), rx.size(), w.data(), f.data());
   for (std::size_t i = 0; i < rx.size(); ++i) {
     const double r = std::sqrt(rx[i] * rx[i] + ry[i] * ry[i]);
     ASSERT_TRUE(k.inside_support(r));
     ASSERT_TRUE(k.inside_support_squared(rx[i] * rx[i] + ry[i] * ry[i]));
-    ASSERT_EQ(w[i], k.value(r)) << "r = " << r;
-    ASSERT_EQ(f[i], r > 0.0 ? k.gradient_factor(r) : 0.0) << "r = " << r;
-    ASSERT_GT(w[i], 0.0);
+    const double w = k.value_inside_support(r), f = k.gradient_factor_inside_support(r);
+    ASSERT_EQ(w, k.value(r)) << "r = " << r;
+    ASSERT_EQ(f, r > 0.0 ? k.gradient_factor(r) : 0.0) << "r = " << r;
+    ASSERT_GT(w, 0.0);
   }
   // Next to the edge of the support the squared test decides as the test on r, and both as
   // W > 0 (r = 2h itself can round either way: q = r / h is rounded).

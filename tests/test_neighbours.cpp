@@ -75,7 +75,7 @@ TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrder) {
       const std::uint32_t j = list.index[k];
       ASSERT_EQ(j, expected[e]);
       const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j], r = std::sqrt(rx * rx + ry * ry);
-      ASSERT_EQ(pairs.w[k], kernel.value(r));
+      ASSERT_EQ(pairs.w(rx, ry), kernel.value(r));
       ASSERT_EQ(pairs.f[k], r > 0.0 ? kernel.gradient_factor(r) : 0.0);
     }
   }

@@ -44,22 +44,22 @@ class CubicSpline2D {
     return -sigma_ * 0.75 * t * t * inv_h_ / r;
   }
 
-  // value() and gradient_factor() of r = |(rx[k], ry[k])| for k < m, into w and f (f = 0 at r = 0),
-  // for r inside the support. The same expressions, rounded the same way, written without
-  // branches so that the compiler vectorises the loop.
-  void evaluate_inside_support(const double* rx, const double* ry, std::size_t m, double* w, double* f) const {
-    for (std::size_t k = 0; k < m; ++k) {
-      const double r = std::sqrt(rx[k] * rx[k] + ry[k] * ry[k]);
-      const double q = r * inv_h_;
-      const double t = 2.0 - q;
-      const double w_inner = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-      const double w_outer = sigma_ * 0.25 * t * t * t;
-      const double f_inner = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
-      const double f_outer = -sigma_ * 0.75 * t * t * inv_h_ / r;
-      const bool inner = q < 1.0;
-      w[k] = inner ? w_inner : w_outer;
-      f[k] = r > 0.0 ? (inner ? f_inner : f_outer) : 0.0;
-    }
+  // value() and gradient_factor() at a distance r inside the support (the gradient factor 0 at
+  // r = 0): the same expressions, rounded the same way, written without branches. PairGeometry
+  // stores each pair's F from the second; the operators form W with the first where they use it.
+  double value_inside_support(double r) const {
+    const double q = r * inv_h_;
+    const double t = 2.0 - q;
+    const double w_inner = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    const double w_outer = sigma_ * 0.25 * t * t * t;
+    return q < 1.0 ? w_inner : w_outer;
+  }
+  double gradient_factor_inside_support(double r) const {
+    const double q = r * inv_h_;
+    const double t = 2.0 - q;
+    const double f_inner = sigma_ * inv_h_ * inv_h_ * (-3.0 + 2.25 * q);
+    const double f_outer = -sigma_ * 0.75 * t * t * inv_h_ / r;
+    return r > 0.0 ? (q < 1.0 ? f_inner : f_outer) : 0.0;
   }
 
  private:

@@ -11,12 +11,16 @@ void compute_density_ratio(Particles& particles, const PairGeometry& pairs,
   const NeighbourList& list = pairs.neighbours;
   const std::size_t nf = particles.n_fluid;
   const double w0 = kernel.value(0.0);
+  const double* x = particles.x.data();
+  const double* y = particles.y.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
+    const double xi = x[i], yi = y[i];
     double s = w0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
-      s += (wall_wetness && j >= nf) ? pairs.w[k] * wall_wetness[j - nf] : pairs.w[k];
+      const double w = pairs.w(xi - x[j], yi - y[j]);
+      s += (wall_wetness && j >= nf) ? w * wall_wetness[j - nf] : w;
     }
     particles.density_ratio[i] = s / lattice_sum;
   }

@@ -32,6 +32,7 @@ using Vec9 = Eigen::Matrix<double, 9, 1>;
 // are its top-left 5 x 5 block), summed in the pairs' order.
 struct RowMoments {
   std::vector<Vec9, Eigen::aligned_allocator<Vec9>> basis;  // per pair of the row
+  std::vector<double> w;                                     // the pairs' kernel values
   Eigen::Matrix<double, 9, 9> a;
 };
 
@@ -39,12 +40,15 @@ void row_moments(const Particles& P, const NeighbourList& list, const PairGeomet
                  RowMoments& m) {
   const std::uint32_t b = list.begin(i), e = list.end(i);
   m.basis.resize(e - b);
+  m.w.resize(e - b);
   m.a.setZero();
   for (std::uint32_t k = b; k < e; ++k) {
     const std::uint32_t j = list.index[k];
     // d_ij = r_j - r_i, written as -(r_i - r_j): the same value to the last bit.
-    const Vec9& p = m.basis[k - b] = basis<9>(-(P.x[i] - P.x[j]) / h, -(P.y[i] - P.y[j]) / h);
-    const Vec9 wp = pg.w[k] * p;
+    const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
+    const Vec9& p = m.basis[k - b] = basis<9>(-rx / h, -ry / h);
+    const double w = m.w[k - b] = pg.w(rx, ry);
+    const Vec9 wp = w * p;
     // a += w p p^T, its lower triangle only: the LDLT reads nothing else.
     for (int c = 0; c < 9; ++c)
       for (int r = c; r < 9; ++r) m.a(r, c) += wp(r) * p(c);
@@ -58,7 +62,7 @@ void row_moments(const Particles& P, const NeighbourList& list, const PairGeomet
 // or if the Laplacian's negative pair weights sum to more than kMaxNegativeWeightRatio of its
 // positive ones.
 template <int N>
-bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i, double h, const RowMoments& m,
+bool taylor_fit(const NeighbourList& list, std::size_t i, double h, const RowMoments& m,
                 double* gx, double* gy, double* lap) {
   using Vec = Eigen::Matrix<double, N, 1>;
   const std::uint32_t b = list.begin(i), e = list.end(i);
@@ -77,14 +81,14 @@ bool taylor_fit(const NeighbourList& list, const PairGeometry& pg, std::size_t i
     double positive = 0.0, negative = 0.0;
     for (std::uint32_t k = b; k < e; ++k) {
       const Vec p = m.basis[k - b].template head<N>();
-      const double c = zl.dot(p) * pg.w[k];
+      const double c = zl.dot(p) * m.w[k - b];
       (c > 0.0 ? positive : negative) += std::abs(c);
     }
     if (negative > kMaxNegativeWeightRatio * positive) return false;
   }
   for (std::uint32_t k = b; k < e; ++k) {
     const std::size_t o = k - b;
-    const Vec p = Vec(m.basis[o].template head<N>()) * pg.w[k];
+    const Vec p = Vec(m.basis[o].template head<N>()) * m.w[o];
     if (gx) { gx[o] = zx.dot(p); gy[o] = zy.dot(p); }
     if (lap) lap[o] = zl.dot(p);
   }
@@ -135,8 +139,8 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
     if (!band_[i]) {
       thread_local RowMoments moments;
       row_moments(P, list, pg, i, h, moments);
-      if (taylor_fit<5>(list, pg, i, h, moments, gx, gy, lap)) {
-        taylor_fit<9>(list, pg, i, h, moments, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
+      if (taylor_fit<5>(list, i, h, moments, gx, gy, lap)) {
+        taylor_fit<9>(list, i, h, moments, nullptr, nullptr, lap);  // keeps the quadratic one if undetermined
         continue;
       }
     }

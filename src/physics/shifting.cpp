@@ -30,12 +30,13 @@ void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
       if (j < nf && P.free_surface[j]) near = true;
-      const double q = pg.w[k] * inv_wdx;
-      const double q2 = q * q;
-      const double a = (1.0 + R * q2 * q2) * pg.f[k];
       const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
+      const double f = pg.f[k];
+      const double q = pg.w(rx, ry) * inv_wdx;
+      const double q2 = q * q;
+      const double a = (1.0 + R * q2 * q2) * f;
       cx += a * rx; cy += a * ry;
-      nx += pg.f[k] * rx; ny += pg.f[k] * ry;
+      nx += f * rx; ny += f * ry;
     }
     const double speed = std::max(std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]), speed_floor);
     const double D = params_.coefficient * h_ * speed * dt;

@@ -23,7 +23,10 @@ void PpeSystem::assemble(const PpeInputs& in) {
       active = !P.free_surface[i];
     } else {
       double s = 0.0;
-      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) s += pg.w[k];
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::uint32_t j = list.index[k];
+        s += pg.w(P.x[i] - P.x[j], P.y[i] - P.y[j]);
+      }
       wall_weight_sum_[i] = s;
       active = s > 0.0;
     }
@@ -81,9 +84,10 @@ void PpeSystem::assemble(const PpeInputs& in) {
       const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        const double w = pg.w[k] * inv_s;
         const std::uint32_t j = list.index[k];
-        rhs += rho0 * w * (gx * (P.x[i] - P.x[j]) + gy * (P.y[i] - P.y[j]));
+        const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
+        const double w = pg.w(rx, ry) * inv_s;
+        rhs += rho0 * w * (gx * rx + gy * ry);
         const std::uint32_t rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
       }
