@@ -9,6 +9,8 @@
 #include <random>
 #include <set>
 
+#include <omp.h>
+
 #include "core/kernel.hpp"
 #include "core/neighbour_search.hpp"
 #include "physics/free_surface.hpp"
@@ -43,7 +45,7 @@ TEST(NeighbourSearch, EqualsBruteForceOnRandomParticles) {
   }
 }
 
-TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrder) {
+TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrderOnEveryThreadCount) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   isph::Particles P;
@@ -58,28 +60,53 @@ TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrder) {
   isph::NeighbourList candidates;
   search.bin(P);
   search.build(P, radius, candidates);
-  isph::PairGeometry pairs;
-  pairs.compute(P, candidates, kernel);
-  std::size_t skipped = 0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    std::vector<std::uint32_t> expected;
-    for (std::uint32_t k = candidates.begin(i); k < candidates.end(i); ++k) {
-      const std::uint32_t j = candidates.index[k];
-      const double r = std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j]);
-      if (kernel.value(r) > 0.0) expected.push_back(j);
-      else ++skipped;
+  // Each thread packs its block of rows: the layout changes with the thread count, the rows not.
+  const int saved_threads = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    isph::PairGeometry pairs;
+    pairs.compute(P, candidates, kernel);
+    std::size_t skipped = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      std::vector<std::uint32_t> expected;
+      for (std::uint32_t k = candidates.begin(i); k < candidates.end(i); ++k) {
+        const std::uint32_t j = candidates.index[k];
+        const double r = std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j]);
+        if (kernel.value(r) > 0.0) expected.push_back(j);
+        else ++skipped;
+      }
+      const isph::NeighbourList& list = pairs.neighbours;
+      ASSERT_EQ(list.count(i), expected.size()) << "particle " << i;
+      for (std::uint32_t k = list.begin(i), e = 0; k < list.end(i); ++k, ++e) {
+        const std::uint32_t j = list.index[k];
+        ASSERT_EQ(j, expected[e]);
+        const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j], r = std::sqrt(rx * rx + ry * ry);
+        ASSERT_EQ(pairs.w(rx, ry), kernel.value(r));
+        ASSERT_EQ(pairs.f[k], r > 0.0 ? kernel.gradient_factor(r) : 0.0);
+      }
+      if (i > 0) ASSERT_GE(list.begin(i), list.end(i - 1)) << "rows overlap, " << threads << " threads";
+      ASSERT_LE(list.end(i), list.offset[P.size()]);
     }
-    const isph::NeighbourList& list = pairs.neighbours;
-    ASSERT_EQ(list.count(i), expected.size()) << "particle " << i;
-    for (std::uint32_t k = list.begin(i), e = 0; k < list.end(i); ++k, ++e) {
-      const std::uint32_t j = list.index[k];
-      ASSERT_EQ(j, expected[e]);
-      const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j], r = std::sqrt(rx * rx + ry * ry);
-      ASSERT_EQ(pairs.w(rx, ry), kernel.value(r));
-      ASSERT_EQ(pairs.f[k], r > 0.0 ? kernel.gradient_factor(r) : 0.0);
-    }
+    EXPECT_GT(skipped, 0u);  // the skin did bring candidates outside the support
   }
-  EXPECT_GT(skipped, 0u);  // the skin did bring candidates outside the support
+  omp_set_num_threads(saved_threads);
+}
+
+TEST(WorkArray, GrowsWithHeadroomAndWithoutCopyingWithinIt) {
+  isph::WorkArray<double> v;
+  isph::resize_for_overwrite(v, 1000);
+  ASSERT_EQ(v.size(), 1000u);
+  EXPECT_EQ(v.capacity(), 1250u);  // a quarter more than asked
+  v[999] = 1.0;
+  const double* data = v.data();
+  isph::resize_for_overwrite(v, 1200);  // within the headroom: the same storage
+  EXPECT_EQ(v.data(), data);
+  EXPECT_EQ(v[999], 1.0);
+  isph::resize_for_overwrite(v, 800);
+  EXPECT_EQ(v.data(), data);
+  isph::resize_for_overwrite(v, 2000);  // beyond it: fresh storage with a new headroom
+  EXPECT_EQ(v.size(), 2000u);
+  EXPECT_EQ(v.capacity(), 2500u);
 }
 
 TEST(HydrostaticReference, FindsTheNearestSurfaceParticleAsABruteForceSearch) {

@@ -1,5 +1,7 @@
 #include "core/neighbour_search.hpp"
 
+#include "core/work_array.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -68,7 +70,7 @@ void NeighbourSearch::build(const Particles& particles, double radius, Neighbour
   }
   out.offset[0] = 0;
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] = out.offset[i] + counts_[i];
-  if (out.index.size() < out.offset[n]) out.index.resize(out.offset[n] + out.offset[n] / 4);
+  resize_for_overwrite(out.index, out.offset[n]);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = out.offset[i];

@@ -8,14 +8,17 @@
 #include <vector>
 
 #include "core/particles.hpp"
+#include "core/work_array.hpp"
 
 namespace isph {
 
 struct NeighbourList {
-  std::vector<std::uint32_t> offset;  // size n+1; row i starts at index[offset[i]]
-  std::vector<std::uint32_t> index;
-  // Where each row ends: offset[i + 1], or row_end[i] in a list that keeps a part of each row in
-  // place (PairGeometry: the pairs inside the kernel support). Loop over [begin(i), end(i)).
+  // Row i starts at index[offset[i]]; size n + 1, offset[n] the size of the slots (arrays indexed
+  // like the list have at least that many entries).
+  std::vector<std::uint32_t> offset;
+  WorkArray<std::uint32_t> index;
+  // Where each row ends: offset[i + 1], or row_end[i] in a list whose rows leave slots unused
+  // (PairGeometry). Loop over [begin(i), end(i)).
   std::vector<std::uint32_t> row_end;
   std::uint32_t begin(std::size_t i) const { return offset[i]; }
   std::uint32_t end(std::size_t i) const { return row_end.empty() ? offset[i + 1] : row_end[i]; }

@@ -1,11 +1,12 @@
 #pragma once
 // The interacting pairs at the current positions and their kernel gradients. From the candidate
 // list (built with a skin, so that it stays valid for a few steps) compute() keeps, in each row,
-// the candidates inside the kernel support, in their order and moved to the front of the row's
-// slots (`neighbours`: rows start where the candidates' rows do and end at row_end), and for each
-// pair the gradient factor F(r_ij) (grad_i W_ij = F r_ij). Every operator loops over `neighbours`
-// and indexes `f` like it: the candidates outside the support, about a third with the skin of
-// dx/2, would only add zeros.
+// the candidates inside the kernel support, in their order (`neighbours`, rows packed one after
+// the other within each thread's block of rows, so that a block leaves its unused slots at its
+// end), and for each pair the gradient factor F(r_ij) (grad_i W_ij = F r_ij). Every operator loops
+// over `neighbours` and indexes `f` like it: the candidates outside the support, about a third
+// with the skin of dx/2, would only add zeros. The layout depends on the thread count, a row's
+// pairs and their order do not.
 //
 // r_ij = r_i - r_j itself is not stored, nor W(r_ij): an operator forms r_ij from the positions,
 // x[i] - x[j], and W with w(), the same values to the last bit as long as the particles have not
@@ -25,7 +26,7 @@ namespace isph {
 
 struct PairGeometry {
   NeighbourList neighbours;  // pairs with W > 0
-  std::vector<double> f;     // indexed like neighbours.index
+  WorkArray<double> f;       // indexed like neighbours.index
 
   void compute(const Particles& particles, const NeighbourList& candidates, const CubicSpline2D& kernel);
 

@@ -120,11 +120,10 @@ void QuadraticFitOperators::prepare(const OperatorContext& ctx, const Convention
   const Particles& P = ctx.particles;
   const NeighbourList& list = ctx.list;
   const PairGeometry& pg = ctx.pairs;
-  const std::size_t nf = P.n_fluid, pairs = list.index.size();
-  // Grown, never cleared: every fluid row's pairs are written below, and nothing reads the
-  // wall rows' slots or those past a row's end.
-  for (auto* a : {&gx_, &gy_, &lap_})
-    if (a->size() < pairs) a->resize(pairs);
+  const std::size_t nf = P.n_fluid, pairs = list.offset[P.size()];
+  // Every fluid row's pairs are written below, and nothing reads the wall rows' slots or those
+  // past a row's end.
+  for (auto* a : {&gx_, &gy_, &lap_}) resize_for_overwrite(*a, pairs);
   fit_.assign(nf, Fit::second_order);
   conventional_ = &conventional;
   mark_surface_band(ctx);

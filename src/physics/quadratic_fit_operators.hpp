@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/work_array.hpp"
 #include "physics/conventional_operators.hpp"
 
 namespace isph {
@@ -48,7 +49,7 @@ class QuadraticFitOperators {
   // with its gradient prepared.
   void prepare(const OperatorContext& ctx, const ConventionalOperators& conventional);
 
-  const std::vector<double>& laplacian_coefficients() const { return lap_; }
+  const WorkArray<double>& laplacian_coefficients() const { return lap_; }
   void gradient(const OperatorContext& ctx, const double* f, double* gx, double* gy) const;
   void divergence(const OperatorContext& ctx, const double* u, const double* v, double* div) const;
   void laplacian(const OperatorContext& ctx, const double* f, double* lap) const;
@@ -60,7 +61,7 @@ class QuadraticFitOperators {
   void mark_surface_band(const OperatorContext& ctx);
 
   double h_;
-  std::vector<double> gx_, gy_, lap_;  // per pair: gradient (and a fitted row's divergence), Laplacian
+  WorkArray<double> gx_, gy_, lap_;  // per pair: gradient (and a fitted row's divergence), Laplacian
   const ConventionalOperators* conventional_ = nullptr;  // the last prepare()'s, for the unfitted rows
   std::vector<Fit> fit_;
   std::vector<std::uint8_t> band_, next_band_;

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/work_array.hpp"
+
 
 namespace isph {
 
@@ -105,9 +107,9 @@ struct AmgPreconditioner::Hypre {
     destroy_matrix();
     const std::size_t n = a.rows;
     const std::size_t nnz = a.nnz() + (space - n);
-    diag_i.resize(space + 1);
-    diag_j.resize(nnz);
-    diag_data.resize(nnz);
+    resize_for_overwrite(diag_i, space + 1);
+    resize_for_overwrite(diag_j, nnz);
+    resize_for_overwrite(diag_data, nnz);
     std::size_t k = 0, p = 0;
     auto identity_rows_until = [&](std::size_t until) {
       for (; p < until; ++p) {

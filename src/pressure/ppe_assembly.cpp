@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/work_array.hpp"
+
 namespace isph {
 
 void PpeSystem::assemble(const PpeInputs& in) {
@@ -52,7 +54,8 @@ void PpeSystem::assemble(const PpeInputs& in) {
   a_.row_start[0] = 0;
   for (std::size_t r = 0; r < rows; ++r) a_.row_start[r + 1] += a_.row_start[r];
   const std::size_t nnz = a_.row_start[rows];
-  if (a_.col.size() < nnz) { a_.col.resize(nnz + nnz / 4); a_.val.resize(nnz + nnz / 4); }
+  resize_for_overwrite(a_.col, nnz);
+  resize_for_overwrite(a_.val, nnz);
 
   const double dt = in.dt, alpha = in.alpha;
 #pragma omp parallel for schedule(static)
