@@ -1,7 +1,5 @@
 #include "core/neighbour_search.hpp"
 
-#include "core/work_array.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
