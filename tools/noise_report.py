@@ -29,13 +29,12 @@ import argparse
 import concurrent.futures
 import json
 import os
-import subprocess
 import sys
 
 from noise_metrics import hf_rms, noise_index
 from plot_lobovsky import G, H, RHO, impact_and_mean
 from plotting import np
-from run_cache import run_key
+from run_cache import run_or_reuse
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -57,19 +56,10 @@ def run(isph, out, name, case, options):
     """One run into out/runs/name, unless it is already complete with the same options, program and
     case file (run_cache)."""
     run_dir = os.path.join(out, "runs", name)
-    args_file = os.path.join(run_dir, ".noise_args")
-    summary = os.path.join(run_dir, "summary.json")
     case_file = os.path.join(ROOT, "cases", case + ".toml")
-    key = run_key(isph, case_file, options)
-    if os.path.isfile(summary) and os.path.isfile(args_file) and open(args_file).read() == key:
-        return run_dir
-    args = [isph, "run", case_file, "--out", run_dir, "--quiet"] + options
-    r = subprocess.run(args, env=dict(os.environ, OMP_NUM_THREADS="1"), stderr=subprocess.PIPE, text=True)
-    if r.returncode not in (0, 3):
-        sys.exit(f"error: {' '.join(args)} failed (exit {r.returncode}):\n{r.stderr}")
-    with open(args_file, "w") as f:
-        f.write(key)
-    print(f"  {name}: {'ok' if r.returncode == 0 else 'DIVERGED'}", flush=True)
+    code = run_or_reuse(isph, case_file, run_dir, options, dict(os.environ, OMP_NUM_THREADS="1"), ".noise_args")
+    if code is not None:
+        print(f"  {name}: {'ok' if code == 0 else 'DIVERGED'}", flush=True)
     return run_dir
 
 

@@ -24,13 +24,12 @@ import argparse
 import glob
 import json
 import os
-import subprocess
 import sys
 import time
 
 from plot_lobovsky import impact_and_mean, sensor1
 from plotting import np, plt
-from run_cache import run_key
+from run_cache import run_or_reuse
 from vtu import read_vtu
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -78,24 +77,13 @@ def model_dx(model):
 def run_case(isph, out, case, model_path, dx, end, solver, options, threads):
     """Runs one case with one solver into out/runs/<case>/<solver>, unless already complete."""
     run_dir = os.path.join(out, "runs", case[0], solver)
-    summary = os.path.join(run_dir, "summary.json")
     case_file = os.path.join(ROOT, "cases", case[1] + ".toml")
     settings = ["--set", f"resolution.dx={dx}", "--set", f"time.end={end}", "--set", f"solver.model={model_path}"] + options
-    args = [isph, "run", case_file, "--out", run_dir, "--quiet"] + settings
-    key = run_key(isph, case_file, settings)
-    if os.path.isfile(summary) and json.load(open(summary)).get("status") in ("ok", "diverged") \
-            and os.path.isfile(os.path.join(run_dir, ".report_args")) \
-            and open(os.path.join(run_dir, ".report_args")).read() == key:
-        return run_dir
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     t0 = time.time()
-    print(f"  {case[0]} {solver}: dx = {dx} m to t = {end} s ...", flush=True)
-    r = subprocess.run(args, env=env, stderr=subprocess.PIPE, text=True)
-    if r.returncode not in (0, 3):
-        sys.exit(f"error: {' '.join(args)} failed (exit {r.returncode}):\n{r.stderr}")
-    with open(os.path.join(run_dir, ".report_args"), "w") as f:
-        f.write(key)
-    print(f"  {case[0]} {solver}: {'ok' if r.returncode == 0 else 'DIVERGED'} in {time.time() - t0:.0f} s", flush=True)
+    code = run_or_reuse(isph, case_file, run_dir, settings, dict(os.environ, OMP_NUM_THREADS=str(threads)), ".report_args")
+    if code is not None:
+        print(f"  {case[0]} {solver}: dx = {dx} m to t = {end} s: {'ok' if code == 0 else 'DIVERGED'} "
+              f"in {time.time() - t0:.0f} s", flush=True)
     return run_dir
 
 
