@@ -66,6 +66,36 @@ TEST_P(StillWaterScheme, StaysAtRestWithHydrostaticPressure) {
   }
 }
 
+TEST_P(StillWaterScheme, WithTheSurfaceLayerPressureIsHydrostaticToTheRealSurface) {
+  // surface_pressure = "layer" gives the free-surface particles the pressure of the dx/2 layer
+  // above their centres, so the Dirichlet condition p = 0 lies on the surface y = d itself: the
+  // pressure is rho g (d - y) up to the operators' error, which the test above bounds by 2 % at
+  // mid-depth against its own reference; without the layer the offset alone is 5 % there.
+  StillWater s;
+  s.config.scheme = GetParam();
+  s.config.surface_pressure = "layer";
+  isph::Simulation sim(s.config);
+  const int steps = static_cast<int>(std::lround(1.0 / sim.dt()));
+  double max_speed = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    const isph::StepReport r = sim.step();
+    ASSERT_FALSE(sim.check_state().has_value()) << *sim.check_state();
+    ASSERT_TRUE(r.ppe_converged) << "step " << k;
+    max_speed = r.max_speed;
+  }
+  EXPECT_LT(max_speed, 0.01 * std::sqrt(9.81 * s.d));
+  const isph::Particles& P = sim.particles();
+  const isph::NeighbourSearch& search = sim.search_at_current_positions();
+  const double rho_g = 1000.0 * 9.81;
+  for (double y : {0.5 * s.d, 0.5 * s.dx}) {
+    const double p = isph::sample_pressure(P, search, sim.kernel(), 0.5 * s.width, y);
+    const double exact = rho_g * (s.d - y);
+    std::printf("%s y = %.3f: p = %.2f Pa, rho g (d - y) = %.2f Pa (%+.2f %%)\n", GetParam(), y, p, exact,
+                100.0 * (p / exact - 1.0));
+    EXPECT_NEAR(p, exact, (y == 0.5 * s.d ? 0.02 : 0.03) * exact) << "y = " << y;
+  }
+}
+
 TEST(PressureStepRecord, HoldsTheSolveInputsAndResult) {
   // In still water the recorded solve is hydrostatic: u* = g dt on fluid particles, the new
   // pressure near p_s, gamma zero on free-surface particles, every particle once. The record is

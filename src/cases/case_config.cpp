@@ -128,6 +128,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.max_iterations", c.max_iterations);
   get(r, root, "solver.alpha", c.alpha);
   get(r, root, "solver.surface_blend", c.surface_blend);
+  get(r, root, "solver.surface_pressure", c.surface_pressure);
   get(r, root, "solver.surface_density_reference", c.surface_density_reference);
   get(r, root, "solver.dry_walls", c.dry_walls);
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);
@@ -218,6 +219,12 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (!(c.surface_blend >= 0.0 && c.surface_blend <= 0.1))
     r.fail("solver.surface_blend", r.where(root, "solver.surface_blend"),
            fmt::format("must lie in [0, 0.1], a band of density ratios above the free-surface threshold 0.9 (got {})", c.surface_blend));
+  if (c.surface_pressure != "zero" && c.surface_pressure != "layer")
+    r.fail("solver.surface_pressure", r.where(root, "solver.surface_pressure"),
+           fmt::format("unknown value '{}' (expected \"zero\" or \"layer\")", c.surface_pressure));
+  else if (c.surface_pressure == "layer" && c.surface_blend > 0.0)
+    r.fail("solver.surface_pressure", r.where(root, "solver.surface_pressure"),
+           "\"layer\" cannot be combined with solver.surface_blend > 0, whose blended rows tend to p = 0");
   if (!(c.shifting_speed_floor >= 0.0 && c.shifting_speed_floor <= 1.0))
     r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
            fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));

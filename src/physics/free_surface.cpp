@@ -188,6 +188,28 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
   }
 }
 
+void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y,
+                            std::vector<double>& pressure) {
+  const NeighbourList& list = pairs.neighbours;
+  const std::size_t nf = particles.n_fluid;
+  const double layer = particles.density * (-gravity_y) * 0.5 * particles.dx;
+  const double* x = particles.x.data();
+  const double* y = particles.y.data();
+  pressure.assign(nf, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nf; ++i) {
+    if (!particles.free_surface[i]) continue;
+    double nx = 0.0, ny = 0.0;
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+      const std::uint32_t j = list.index[k];
+      nx -= pairs.f[k] * (x[i] - x[j]);
+      ny -= pairs.f[k] * (y[i] - y[j]);
+    }
+    const double norm = std::sqrt(nx * nx + ny * ny);
+    if (norm > 0.0) pressure[i] = layer * std::max(0.0, ny / norm);
+  }
+}
+
 void surface_dirichlet_share(const Particles& P, double threshold, double band, std::vector<double>& share) {
   const std::size_t nf = P.n_fluid;
   share.resize(nf);

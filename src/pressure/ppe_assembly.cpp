@@ -19,10 +19,12 @@ void PpeSystem::assemble(const PpeInputs& in) {
   row_of_.resize(n);
   particle_of_.clear();
   wall_weight_sum_.resize(n);
+  prescribed_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     bool active;
     if (i < nf) {
       active = !P.free_surface[i];
+      if (!active && in.surface_pressure) prescribed_[i] = in.surface_pressure[i];
     } else {
       double s = 0.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
@@ -67,16 +69,18 @@ void PpeSystem::assemble(const PpeInputs& in) {
     col[0] = static_cast<std::uint32_t>(r);
     double diag = 0.0, rhs = 0.0;
     if (i < nf) {
+      double known = 0.0;  // the prescribed neighbours' share, moved to the right-hand side
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const double c = in.laplacian ? in.laplacian[k] : in.conventional.laplacian_coefficient(ctx, i, k);
         diag += c;
-        const std::uint32_t rj = row_of_[list.index[k]];
+        const std::uint32_t j = list.index[k], rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -c; ++len; }
+        else known += c * prescribed_[j];
       }
       const double reference = in.density_reference ? in.density_reference[i] : 1.0;
       const double gamma = alpha * rho0 * (1.0 - P.density_ratio[i] / reference) / dt + (1.0 - alpha) * rho0 * in.divergence[i];
       gamma_[i] = gamma;
-      rhs = -gamma / dt;
+      rhs = -gamma / dt + known;
       if (in.dirichlet_share && in.dirichlet_share[i] > 0.0) {
         const double keep = 1.0 - in.dirichlet_share[i];
         for (std::uint32_t a = 1; a < len; ++a) val[a] *= keep;
@@ -93,6 +97,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
         rhs += rho0 * w * (gx * rx + gy * ry);
         const std::uint32_t rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
+        else rhs += w * prescribed_[j];
       }
     }
     val[0] = diag;

@@ -3,7 +3,7 @@
 // Eq. (20) as extra rows of the same system (solved implicitly with the fluid pressure):
 //   interior fluid i:   -sum_j c_ij (p_j - p_i) = -gamma_i / dt,
 //        gamma_i = alpha rho0 (1 - rho*_i/rho0) / dt + (1 - alpha) rho0 div u*_i
-//   free-surface fluid: p_i = 0 (Dirichlet; not an unknown)
+//   free-surface fluid: p_i = 0, or the given surface pressure (Dirichlet; not an unknown)
 //   fluid i with a Dirichlet share s_i (a band under the surface, optional): the interior row's
 //        off-diagonal entries and right-hand side times (1 - s_i), its diagonal kept
 //   wall particle w with fluid neighbours f:
@@ -45,6 +45,8 @@ struct PpeInputs {
   // surface: (1 - s) times the interior row, with the diagonal kept, so that s = 1 gives p = 0
   // (CaseConfig::surface_blend); nullptr: 0 everywhere.
   const double* dirichlet_share = nullptr;
+  // Per fluid particle, the pressure prescribed where it is on the free surface; nullptr: 0.
+  const double* surface_pressure = nullptr;
 };
 
 class PpeSystem {
@@ -56,8 +58,9 @@ class PpeSystem {
   const CsrMatrix& matrix() const { return a_; }
   const std::vector<double>& rhs() const { return b_; }
   std::size_t unknowns() const { return a_.rows; }
-  // Row of particle i, or no_row where the pressure is prescribed zero.
+  // Row of particle i, or no_row where the pressure is prescribed (prescribed(i)).
   std::uint32_t row_of(std::size_t i) const { return row_of_[i]; }
+  double prescribed(std::size_t i) const { return prescribed_[i]; }
   std::uint32_t particle_of(std::size_t row) const { return particle_of_[row]; }
   const std::vector<std::uint32_t>& particle_map() const { return particle_of_; }  // by row
   // Source term gamma on fluid particles (0 on free-surface particles), Eq. (9).
@@ -70,6 +73,7 @@ class PpeSystem {
   std::vector<double> b_, gamma_;
   std::vector<std::uint32_t> row_of_, particle_of_;
   std::vector<double> wall_weight_sum_;
+  std::vector<double> prescribed_;  // the pressure of the particles without a row
   std::vector<std::uint32_t> floating_, component_, stack_, members_;
   void pin_floating_groups(std::size_t n_fluid);
 };

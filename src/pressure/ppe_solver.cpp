@@ -78,7 +78,7 @@ void PpeSolver::scatter(Particles& particles) const {
   const std::size_t n = particles.size();
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t r = system_.row_of(i);
-    particles.p[i] = r == PpeSystem::no_row ? 0.0 : x_[r];
+    particles.p[i] = r == PpeSystem::no_row ? system_.prescribed(i) : x_[r];
   }
 }
 

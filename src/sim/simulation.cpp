@@ -199,6 +199,10 @@ StepReport Simulation::step() {
     surface_dirichlet_share(P, detector_.density_ratio_threshold(), config_.surface_blend, dirichlet_share_);
     in.dirichlet_share = dirichlet_share_.data();
   }
+  if (config_.surface_pressure == "layer") {
+    surface_layer_pressure(P, pairs_, gy, surface_pressure_);
+    in.surface_pressure = surface_pressure_.data();
+  }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
   solve_pressure(in, report);
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;

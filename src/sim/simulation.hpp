@@ -184,7 +184,7 @@ class Simulation {
 
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lu_, lv_, div_, gx_, gy_;
-  std::vector<double> scratch_d_, p_previous_, p_before_gnn_, density_reference_, dirichlet_share_;
+  std::vector<double> scratch_d_, p_previous_, p_before_gnn_, density_reference_, dirichlet_share_, surface_pressure_;
   std::vector<double> wall_wetness_;  // per wall particle
   std::vector<std::int64_t> scratch_i_;
   std::vector<std::uint8_t> scratch_u8_;
