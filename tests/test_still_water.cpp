@@ -19,6 +19,21 @@ struct StillWater {
 
 class StillWaterScheme : public ::testing::TestWithParam<const char*> {};
 
+// Runs 1 s, each step converged, valid and without wall crossings; the last step's largest speed.
+double run_one_second(isph::Simulation& sim) {
+  const int steps = static_cast<int>(std::lround(1.0 / sim.dt()));
+  double max_speed = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    const isph::StepReport r = sim.step();
+    EXPECT_FALSE(sim.check_state().has_value()) << *sim.check_state();
+    EXPECT_TRUE(r.ppe_converged) << "step " << k;
+    EXPECT_EQ(r.wall_crossings, 0u);
+    if (sim.check_state().has_value() || !r.ppe_converged) break;
+    max_speed = r.max_speed;
+  }
+  return max_speed;
+}
+
 }  // namespace
 
 // Both schemes: the conventional operators and the cq (Taylor-fit) ones.
@@ -30,15 +45,8 @@ TEST_P(StillWaterScheme, StaysAtRestWithHydrostaticPressure) {
   s.config.scheme = GetParam();
   isph::Simulation sim(s.config);
   const std::size_t n_fluid = sim.particles().n_fluid;
-  const int steps = static_cast<int>(std::lround(1.0 / sim.dt()));
-  double max_speed = 0.0;
-  for (int k = 0; k < steps; ++k) {
-    const isph::StepReport r = sim.step();
-    ASSERT_FALSE(sim.check_state().has_value()) << *sim.check_state();
-    ASSERT_TRUE(r.ppe_converged) << "step " << k;
-    ASSERT_EQ(r.wall_crossings, 0u);
-    max_speed = r.max_speed;
-  }
+  const double max_speed = run_one_second(sim);
+  ASSERT_FALSE(HasFailure());
   // At rest: below 1 % of the long-wave speed sqrt(g d).
   EXPECT_LT(max_speed, 0.01 * std::sqrt(9.81 * s.d));
   // No particle lost: all still inside the tank, below the initial surface plus a spacing.
@@ -75,14 +83,8 @@ TEST_P(StillWaterScheme, WithTheSurfaceLayerPressureIsHydrostaticToTheRealSurfac
   s.config.scheme = GetParam();
   s.config.surface_pressure = "layer";
   isph::Simulation sim(s.config);
-  const int steps = static_cast<int>(std::lround(1.0 / sim.dt()));
-  double max_speed = 0.0;
-  for (int k = 0; k < steps; ++k) {
-    const isph::StepReport r = sim.step();
-    ASSERT_FALSE(sim.check_state().has_value()) << *sim.check_state();
-    ASSERT_TRUE(r.ppe_converged) << "step " << k;
-    max_speed = r.max_speed;
-  }
+  const double max_speed = run_one_second(sim);
+  ASSERT_FALSE(HasFailure());
   EXPECT_LT(max_speed, 0.01 * std::sqrt(9.81 * s.d));
   const isph::Particles& P = sim.particles();
   const isph::NeighbourSearch& search = sim.search_at_current_positions();
