@@ -19,7 +19,8 @@ void PpeSystem::assemble(const PpeInputs& in) {
   row_of_.resize(n);
   particle_of_.clear();
   wall_weight_sum_.resize(n);
-  prescribed_.assign(n, 0.0);
+  if (in.surface_pressure) prescribed_.assign(n, 0.0);
+  else prescribed_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     bool active;
     if (i < nf) {
@@ -75,7 +76,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
         diag += c;
         const std::uint32_t j = list.index[k], rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -c; ++len; }
-        else known += c * prescribed_[j];
+        else known += c * prescribed(j);
       }
       const double reference = in.density_reference ? in.density_reference[i] : 1.0;
       const double gamma = alpha * rho0 * (1.0 - P.density_ratio[i] / reference) / dt + (1.0 - alpha) * rho0 * in.divergence[i];
@@ -97,7 +98,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
         rhs += rho0 * w * (gx * rx + gy * ry);
         const std::uint32_t rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
-        else rhs += w * prescribed_[j];
+        else rhs += w * prescribed(j);
       }
     }
     val[0] = diag;

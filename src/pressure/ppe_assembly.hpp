@@ -60,7 +60,7 @@ class PpeSystem {
   std::size_t unknowns() const { return a_.rows; }
   // Row of particle i, or no_row where the pressure is prescribed (prescribed(i)).
   std::uint32_t row_of(std::size_t i) const { return row_of_[i]; }
-  double prescribed(std::size_t i) const { return prescribed_[i]; }
+  double prescribed(std::size_t i) const { return prescribed_.empty() ? 0.0 : prescribed_[i]; }
   std::uint32_t particle_of(std::size_t row) const { return particle_of_[row]; }
   const std::vector<std::uint32_t>& particle_map() const { return particle_of_; }  // by row
   // Source term gamma on fluid particles (0 on free-surface particles), Eq. (9).
@@ -73,7 +73,7 @@ class PpeSystem {
   std::vector<double> b_, gamma_;
   std::vector<std::uint32_t> row_of_, particle_of_;
   std::vector<double> wall_weight_sum_;
-  std::vector<double> prescribed_;  // the pressure of the particles without a row
+  std::vector<double> prescribed_;  // the pressure of the particles without a row; empty: all 0
   std::vector<std::uint32_t> floating_, component_, stack_, members_;
   void pin_floating_groups(std::size_t n_fluid);
 };
