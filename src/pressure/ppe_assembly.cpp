@@ -18,7 +18,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
   // Which particles are unknowns.
   row_of_.resize(n);
   particle_of_.clear();
-  wall_weight_sum_.resize(n);
+  wall_weight_sum_.resize(n - nf);  // by wall particle
   if (in.surface_pressure) prescribed_.assign(n, 0.0);
   else prescribed_.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -32,7 +32,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
         const std::uint32_t j = list.index[k];
         s += pg.w(P.x[i] - P.x[j], P.y[i] - P.y[j]);
       }
-      wall_weight_sum_[i] = s;
+      wall_weight_sum_[i - nf] = s;
       active = s > 0.0;
     }
     row_of_[i] = active ? static_cast<std::uint32_t>(particle_of_.size()) : no_row;
@@ -88,7 +88,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
         rhs *= keep;
       }
     } else {
-      const double inv_s = 1.0 / wall_weight_sum_[i];
+      const double inv_s = 1.0 / wall_weight_sum_[i - nf];
       const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
@@ -131,36 +131,42 @@ void PpeSystem::assemble(const PpeInputs& in) {
 
 void PpeSystem::pin_floating_groups(std::size_t nf) {
   const std::size_t rows = a_.rows;
-  constexpr std::uint32_t unvisited = 0xffffffffu;
+  constexpr std::uint32_t unvisited = 0xffffffffu, pinned = 0xfffffffeu;
   component_.assign(rows, unvisited);
   floating_.clear();
-  for (std::size_t seed = 0; seed < rows; ++seed) {
-    if (component_[seed] != unvisited) continue;
-    component_[seed] = static_cast<std::uint32_t>(seed);
+  // Depth-first from `seed` over the rows marked `from` (marking them `to`), calling visit(r) on
+  // each row as it is taken from the stack.
+  const auto traverse = [&](std::size_t seed, std::uint32_t from, std::uint32_t to, auto&& visit) {
+    component_[seed] = to;
     stack_.assign(1, static_cast<std::uint32_t>(seed));
-    members_.clear();
-    bool anchored = false;
     while (!stack_.empty()) {
       const std::uint32_t r = stack_.back();
       stack_.pop_back();
-      members_.push_back(r);
-      double off = 0.0;
+      visit(r);
       for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) {
-        if (k == a_.diag[r]) continue;
-        off += std::abs(a_.val[k]);
         const std::uint32_t q = a_.col[k];
-        if (component_[q] == unvisited) { component_[q] = static_cast<std::uint32_t>(seed); stack_.push_back(q); }
+        if (k != a_.diag[r] && component_[q] == from) { component_[q] = to; stack_.push_back(q); }
       }
-      if (a_.val[a_.diag[r]] > off * (1.0 + 1e-9)) anchored = true;
     }
+  };
+  for (std::size_t seed = 0; seed < rows; ++seed) {
+    if (component_[seed] != unvisited) continue;
+    bool anchored = false;
+    traverse(seed, unvisited, static_cast<std::uint32_t>(seed), [&](std::uint32_t r) {
+      double off = 0.0;
+      for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k)
+        if (k != a_.diag[r]) off += std::abs(a_.val[k]);
+      if (a_.val[a_.diag[r]] > off * (1.0 + 1e-9)) anchored = true;
+    });
     if (anchored) continue;
-    for (std::uint32_t r : members_) {
-      if (particle_of_[r] >= nf) continue;
+    // The same traversal again, over the group just found, in the same order.
+    traverse(seed, static_cast<std::uint32_t>(seed), pinned, [&](std::uint32_t r) {
+      if (particle_of_[r] >= nf) return;
       for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] = 0.0;
       a_.val[a_.diag[r]] = 1.0;
       b_[r] = 0.0;
       floating_.push_back(particle_of_[r]);
-    }
+    });
   }
 }
 

@@ -72,9 +72,9 @@ class PpeSystem {
   CsrMatrix a_;
   std::vector<double> b_, gamma_;
   std::vector<std::uint32_t> row_of_, particle_of_;
-  std::vector<double> wall_weight_sum_;
+  std::vector<double> wall_weight_sum_;  // by wall particle (index i - n_fluid)
   std::vector<double> prescribed_;  // the pressure of the particles without a row; empty: all 0
-  std::vector<std::uint32_t> floating_, component_, stack_, members_;
+  std::vector<std::uint32_t> floating_, component_, stack_;
   void pin_floating_groups(std::size_t n_fluid);
 };
 
