@@ -41,8 +41,9 @@ int solve(const isph::CsrMatrix& a, isph::Preconditioner& m, double tolerance) {
   std::vector<double> ones(a.rows, 1.0), b(a.rows), x(a.rows, 0.0), r(a.rows);
   a.multiply(ones.data(), b.data());
   m.setup(a);
-  isph::BiCgStab krylov;
-  const isph::SolveStats s = krylov.solve(a, m, b.data(), x.data(), tolerance, 2000);
+  isph::Workspace workspace;
+  const isph::SolveStats s = isph::bicgstab(a, m, b.data(), x.data(), tolerance, 2000, workspace);
+  EXPECT_EQ(workspace.in_use(), 0u);  // the solver's vectors are given back
   EXPECT_TRUE(s.converged);
   a.multiply(x.data(), r.data());
   double rr = 0.0, bb = 0.0;

@@ -13,6 +13,7 @@
 
 #include "core/kernel.hpp"
 #include "core/neighbour_search.hpp"
+#include "core/workspace.hpp"
 #include "physics/free_surface.hpp"
 #include "physics/pair_geometry.hpp"
 
@@ -107,6 +108,38 @@ TEST(WorkArray, GrowsWithHeadroomAndWithoutCopyingWithinIt) {
   isph::resize_for_overwrite(v, 2000);  // beyond it: fresh storage with a new headroom
   EXPECT_EQ(v.size(), 2000u);
   EXPECT_EQ(v.capacity(), 2500u);
+}
+
+TEST(Workspace, LendsDistinctArraysToNestedLeasesAndTheSameOnesAgainAfterwards) {
+  isph::Workspace ws;
+  const double *first0 = nullptr, *first1 = nullptr;
+  {
+    const isph::Workspace::Lease outer = ws.borrow(2, 100);
+    first0 = outer[0];
+    first1 = outer[1];
+    EXPECT_NE(first0, first1);
+    for (int k = 0; k < 100; ++k) outer[0][k] = outer[1][k] = 1.0;  // the whole size is usable
+    {
+      const isph::Workspace::Lease inner = ws.borrow(3, 50);
+      EXPECT_EQ(ws.in_use(), 5u);
+      for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_NE(inner[k], first0);
+        EXPECT_NE(inner[k], first1);
+        for (int m = 0; m < 50; ++m) inner[k][m] = 2.0;
+      }
+    }
+    EXPECT_EQ(ws.in_use(), 2u);
+    EXPECT_EQ(outer[0][99], 1.0);  // the inner lease wrote its own arrays only
+    EXPECT_EQ(outer[1][0], 1.0);
+  }
+  EXPECT_EQ(ws.in_use(), 0u);
+  EXPECT_EQ(ws.arrays(), 5u);  // the deepest nesting
+  // A later stage gets the same storage (its pages already resident), grown where it asks more.
+  const isph::Workspace::Lease again = ws.borrow(1, 80);
+  EXPECT_EQ(again[0], first0);
+  const isph::Workspace::Lease larger = ws.borrow(1, 1000);
+  larger[0][999] = 3.0;
+  EXPECT_EQ(ws.arrays(), 5u);
 }
 
 TEST(HydrostaticReference, FindsTheNearestSurfaceParticleAsABruteForceSearch) {

@@ -72,8 +72,8 @@ TEST(SurfaceBlend, ShareRampsFromOneAtTheThresholdToZeroAtTheBandsEnd) {
   for (int k = 0; k < 6; ++k) P.add(0.1 * k, 0.0, ParticleKind::fluid);
   P.density_ratio = {0.85, 0.9, 0.925, 0.95, 1.0, 0.92};
   P.free_surface = {0, 0, 0, 0, 0, 1};
-  std::vector<double> s;
-  surface_dirichlet_share(P, 0.9, 0.05, s);
+  std::vector<double> s(P.n_fluid, -1.0);
+  surface_dirichlet_share(P, 0.9, 0.05, s.data());
   ASSERT_EQ(s.size(), 6u);
   EXPECT_EQ(s[0], 1.0);
   EXPECT_NEAR(s[1], 1.0, 1e-12);

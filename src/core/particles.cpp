@@ -1,6 +1,8 @@
 #include "core/particles.hpp"
 
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 namespace isph {
 
@@ -22,21 +24,27 @@ void Particles::add(double px, double py, ParticleKind kind) {
 }
 
 namespace {
+// a[k] = a[order[k]] for k < order.size(), through `scratch`. Every array goes through the same
+// doubles: the values as they are, the ids as their bits (copied, never read as doubles), the
+// flags converted (0 and 1 are exact).
 template <class T>
-void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, double* scratch) {
+  static_assert(sizeof(T) <= sizeof(double));
   const std::size_t n = order.size();
-  scratch.resize(n);
-  for (std::size_t k = 0; k < n; ++k) scratch[k] = a[order[k]];
-  for (std::size_t k = 0; k < n; ++k) a[k] = scratch[k];
+  if constexpr (std::is_same_v<T, std::int64_t>) {
+    for (std::size_t k = 0; k < n; ++k) std::memcpy(scratch + k, &a[order[k]], sizeof(T));
+    for (std::size_t k = 0; k < n; ++k) std::memcpy(&a[k], scratch + k, sizeof(T));
+  } else {
+    for (std::size_t k = 0; k < n; ++k) scratch[k] = static_cast<double>(a[order[k]]);
+    for (std::size_t k = 0; k < n; ++k) a[k] = static_cast<T>(scratch[k]);
+  }
 }
 }  // namespace
 
-void Particles::permute_fluid(const std::vector<std::uint32_t>& order, std::vector<double>& scratch,
-                              std::vector<std::int64_t>& scratch_id,
-                              std::vector<std::uint8_t>& scratch_u8) {
-  apply(id, order, scratch_id);
+void Particles::permute_fluid(const std::vector<std::uint32_t>& order, double* scratch) {
+  apply(id, order, scratch);
   for (auto* a : {&x, &y, &u, &v, &ax, &ay, &p, &p_s, &density_ratio}) apply(*a, order, scratch);
-  apply(free_surface, order, scratch_u8);
+  apply(free_surface, order, scratch);
 }
 
 }  // namespace isph

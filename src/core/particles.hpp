@@ -31,9 +31,9 @@ struct Particles {
   void resize(std::size_t n);
   // Appends a particle; fluid particles must all be added before the first wall particle.
   void add(double px, double py, ParticleKind kind);
-  // Reorders the fluid range by `order` (a permutation of [0, n_fluid)).
-  void permute_fluid(const std::vector<std::uint32_t>& order, std::vector<double>& scratch,
-                     std::vector<std::int64_t>& scratch_id, std::vector<std::uint8_t>& scratch_u8);
+  // Reorders the fluid range by `order` (a permutation of [0, n_fluid)), through `scratch`
+  // (n_fluid doubles).
+  void permute_fluid(const std::vector<std::uint32_t>& order, double* scratch);
 };
 
 }  // namespace isph

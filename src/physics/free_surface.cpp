@@ -189,15 +189,15 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
 }
 
 void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y,
-                            std::vector<double>& pressure) {
+                            double* pressure) {
   const NeighbourList& list = pairs.neighbours;
   const std::size_t nf = particles.n_fluid;
   const double layer = particles.density * (-gravity_y) * 0.5 * particles.dx;
   const double* x = particles.x.data();
   const double* y = particles.y.data();
-  pressure.assign(nf, 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
+    pressure[i] = 0.0;
     if (!particles.free_surface[i]) continue;
     double nx = 0.0, ny = 0.0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
@@ -210,9 +210,8 @@ void surface_layer_pressure(const Particles& particles, const PairGeometry& pair
   }
 }
 
-void surface_dirichlet_share(const Particles& P, double threshold, double band, std::vector<double>& share) {
+void surface_dirichlet_share(const Particles& P, double threshold, double band, double* share) {
   const std::size_t nf = P.n_fluid;
-  share.resize(nf);
   const double pi = std::acos(-1.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {

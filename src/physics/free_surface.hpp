@@ -48,14 +48,14 @@ void compute_density_ratio(Particles& particles, const PairGeometry& pairs,
 // Per fluid particle off the free surface, the share of the Dirichlet row p = 0 in its PPE row:
 // 1 at a density ratio (particles.density_ratio, the one the source uses) at or below the
 // detection threshold, 0 from threshold + band up, a cosine ramp between (0 on free-surface
-// particles, whose row is the Dirichlet row itself).
-void surface_dirichlet_share(const Particles& particles, double threshold, double band, std::vector<double>& share);
+// particles, whose row is the Dirichlet row itself). `share` has particles.n_fluid entries.
+void surface_dirichlet_share(const Particles& particles, double threshold, double band, double* share);
 
 // Per fluid particle, the pressure of the layer between a free-surface particle's centre and the
 // surface dx/2 beyond it: rho g (dx / 2) max(0, n_y), n = -sum_j F_ij r_ij / |...| the outward
 // normal (gravity along -y, g = -gravity_y); 0 off the free surface and where n is undefined.
-void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y,
-                            std::vector<double>& pressure);
+// `pressure` has particles.n_fluid entries.
+void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y, double* pressure);
 
 // p_s = rho * g * z on fluid particles (0 on free-surface and wall particles), with g = -gravity_y.
 class HydrostaticReference {

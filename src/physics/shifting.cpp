@@ -8,11 +8,12 @@ namespace isph {
 ParticleShifting::ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx)
     : params_(params), h_(kernel.h()), w_dx_(kernel.value(dx)) {}
 
-void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
+void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt, Workspace& workspace) const {
   const NeighbourList& list = pg.neighbours;
   if (!params_.enabled) return;
   const std::size_t nf = P.n_fluid;
-  sx_.resize(nf); sy_.resize(nf);
+  const Workspace::Lease shifts = workspace.borrow(2, nf);
+  double *const sx = shifts[0], *const sy = shifts[1];
   const double vol = P.volume();
   const double R = params_.tensile, inv_wdx = 1.0 / w_dx_;
   const double cap = params_.max_shift * P.dx, surface_cap = params_.max_surface_shift * P.dx;
@@ -23,7 +24,7 @@ void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
   const double speed_floor = params_.speed_floor * std::sqrt(max_speed2);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
-    sx_[i] = sy_[i] = 0.0;
+    sx[i] = sy[i] = 0.0;
     if (P.free_surface[i] && !params_.free_surface) continue;
     double cx = 0.0, cy = 0.0, nx = 0.0, ny = 0.0;
     bool near = false;
@@ -52,12 +53,12 @@ void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt) {
     const double len = std::sqrt(dx * dx + dy * dy);
     const double cap_i = P.free_surface[i] ? surface_cap : cap;
     if (len > cap_i) { dx *= cap_i / len; dy *= cap_i / len; }
-    sx_[i] = dx; sy_[i] = dy;
+    sx[i] = dx; sy[i] = dy;
   }
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
-    P.x[i] += sx_[i]; P.y[i] += sy_[i];
+    P.x[i] += sx[i]; P.y[i] += sy[i];
   }
 }
 

@@ -17,11 +17,10 @@
 // max_shift * dx. Velocities are not re-interpolated to the shifted positions: the first-order
 // Taylor correction of Lind et al. was tried and injected energy at dam-break impacts (the
 // Lobovsky run at H/dx = 30 blew up with it and completes without it).
-#include <vector>
-
 #include "core/kernel.hpp"
 #include "core/neighbour_search.hpp"
 #include "core/particles.hpp"
+#include "core/workspace.hpp"
 #include "physics/pair_geometry.hpp"
 
 namespace isph {
@@ -45,13 +44,13 @@ class ParticleShifting {
  public:
   ParticleShifting(ShiftingParameters params, const CubicSpline2D& kernel, double dx);
 
-  // Shifts fluid particles of ctx.particles (positions and velocities are modified in place).
-  void apply(Particles& particles, const PairGeometry& pairs, double dt);
+  // Shifts fluid particles of ctx.particles (positions and velocities are modified in place); the
+  // shifts are borrowed from `workspace` until they are applied.
+  void apply(Particles& particles, const PairGeometry& pairs, double dt, Workspace& workspace) const;
 
  private:
   ShiftingParameters params_;
   double h_, w_dx_;
-  std::vector<double> sx_, sy_;
 };
 
 }  // namespace isph

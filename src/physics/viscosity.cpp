@@ -1,5 +1,6 @@
 #include "physics/viscosity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,22 +12,28 @@ TurbulenceModel parse_turbulence_model(const std::string& name) {
   throw std::invalid_argument("unknown turbulence model '" + name + "' (expected \"none\" or \"sps\")");
 }
 
-void ViscousAcceleration::compute(const OperatorContext& ctx, const ConventionalOperators& ops, double* ax,
-                                  double* ay) {
+void ViscousAcceleration::compute(const OperatorContext& ctx, const ConventionalOperators& ops, double* ax, double* ay,
+                                  Workspace& workspace) const {
   const Particles& P = ctx.particles;
   const NeighbourList& list = ctx.list;
   const std::size_t nf = P.n_fluid;
-  nu_t_.assign(P.size(), 0.0);
-  if (params_.model == TurbulenceModel::sps) {
-    for (auto* a : {&gux_, &guy_, &gvx_, &gvy_}) a->resize(nf);
-    ops.gradient(ctx, P.u.data(), gux_.data(), guy_.data());
-    ops.gradient(ctx, P.v.data(), gvx_.data(), gvy_.data());
+  const bool sps = params_.model == TurbulenceModel::sps;
+  // The eddy viscosity of the fluid particles (wall particles take their partner's), then the
+  // velocity gradients it is formed from.
+  const Workspace::Lease work = workspace.borrow(sps ? 5 : 1, nf);
+  double* const nu_t = work[0];
+  if (sps) {
+    double *const gux = work[1], *const guy = work[2], *const gvx = work[3], *const gvy = work[4];
+    ops.gradient(ctx, P.u.data(), gux, guy);
+    ops.gradient(ctx, P.v.data(), gvx, gvy);
     const double l2 = std::pow(params_.smagorinsky * P.dx, 2);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
-      const double sxx = gux_[i], syy = gvy_[i], sxy = 0.5 * (guy_[i] + gvx_[i]);
-      nu_t_[i] = l2 * std::sqrt(2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy));
+      const double sxx = gux[i], syy = gvy[i], sxy = 0.5 * (guy[i] + gvx[i]);
+      nu_t[i] = l2 * std::sqrt(2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy));
     }
+  } else {
+    std::fill(nu_t, nu_t + nf, 0.0);
   }
   const double nu = params_.nu;
 #pragma omp parallel for schedule(static)
@@ -34,7 +41,7 @@ void ViscousAcceleration::compute(const OperatorContext& ctx, const Conventional
     double su = 0.0, sv = 0.0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];
-      const double nu_ij = nu + 0.5 * (nu_t_[i] + (j < nf ? nu_t_[j] : nu_t_[i]));
+      const double nu_ij = nu + 0.5 * (nu_t[i] + (j < nf ? nu_t[j] : nu_t[i]));
       const double c = ops.laplacian_coefficient(ctx, i, k);
       su += nu_ij * c * (P.u[j] - P.u[i]);
       sv += nu_ij * c * (P.v[j] - P.v[i]);

@@ -6,8 +6,8 @@
 // |S| = sqrt(2 S_ab S_ab), C_s = 0.12. Wall particles move with the wall (no slip) and take the
 // eddy viscosity of their fluid partner.
 #include <string>
-#include <vector>
 
+#include "core/workspace.hpp"
 #include "physics/conventional_operators.hpp"
 
 namespace isph {
@@ -28,14 +28,14 @@ class ViscousAcceleration {
 
   // Writes the viscous acceleration of every fluid particle into (ax, ay), with the conventional
   // Laplacian's coefficients of the current pairs; for the SPS model the gradient correction
-  // must be prepared.
-  void compute(const OperatorContext& ctx, const ConventionalOperators& ops, double* ax, double* ay);
+  // must be prepared. Its eddy viscosity and velocity gradients are borrowed from `workspace`.
+  void compute(const OperatorContext& ctx, const ConventionalOperators& ops, double* ax, double* ay,
+               Workspace& workspace) const;
   bool active() const { return params_.nu > 0.0 || params_.model != TurbulenceModel::laminar; }
   bool needs_gradient() const { return params_.model == TurbulenceModel::sps; }
 
  private:
   ViscosityParameters params_;
-  std::vector<double> nu_t_, gux_, guy_, gvx_, gvy_;
 };
 
 }  // namespace isph

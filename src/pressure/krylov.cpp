@@ -68,10 +68,14 @@ void axpby(std::size_t n, double* y, const double* a, double alpha, const double
 }
 }  // namespace
 
-SolveStats BiCgStab::solve(const CsrMatrix& a, const Preconditioner& m, const double* b, double* x,
-                           double tolerance, int max_iterations) {
+SolveStats bicgstab(const CsrMatrix& a, const Preconditioner& m, const double* b, double* x, double tolerance,
+                    int max_iterations, Workspace& workspace) {
   const std::size_t n = a.rows;
-  for (auto* vec : {&r_, &rhat_, &p_, &v_, &s_, &t_, &phat_, &shat_}) vec->resize(n);
+  // s = r - alpha v is formed in r's place: r is not read again before r = s - omega t.
+  const Workspace::Lease work = workspace.borrow(7, n);
+  double *const r = work[0], *const rhat = work[1], *const p = work[2], *const v = work[3], *const t = work[4],
+                *const phat = work[5], *const shat = work[6];
+  double* const s = r;
   SolveStats stats;
   const double bnorm = std::sqrt(dot(b, b, n));
   if (n == 0 || bnorm == 0.0) {
@@ -79,51 +83,51 @@ SolveStats BiCgStab::solve(const CsrMatrix& a, const Preconditioner& m, const do
     stats.converged = true;
     return stats;
   }
-  a.multiply(x, r_.data());
-  axpby(n, r_.data(), b, 1.0, r_.data(), -1.0);
-  double rnorm = std::sqrt(dot(r_.data(), r_.data(), n));
+  a.multiply(x, r);
+  axpby(n, r, b, 1.0, r, -1.0);
+  double rnorm = std::sqrt(dot(r, r, n));
   stats.relative_residual = rnorm / bnorm;
   if (stats.relative_residual <= tolerance) { stats.converged = true; return stats; }
 
   auto restart = [&] {
-    for (std::size_t i = 0; i < n; ++i) { rhat_[i] = r_[i]; p_[i] = 0.0; v_[i] = 0.0; }
+    for (std::size_t i = 0; i < n; ++i) { rhat[i] = r[i]; p[i] = 0.0; v[i] = 0.0; }
   };
   restart();
   double rho = 1.0, alpha = 1.0, omega = 1.0;
   for (int it = 1; it <= max_iterations; ++it) {
-    double rho_new = dot(rhat_.data(), r_.data(), n);
+    double rho_new = dot(rhat, r, n);
     if (std::abs(rho_new) < 1e-300 * bnorm) {  // breakdown: restart from the current residual
       restart();
       rho = alpha = omega = 1.0;
-      rho_new = dot(rhat_.data(), r_.data(), n);
+      rho_new = dot(rhat, r, n);
     }
     const double beta = (rho_new / rho) * (alpha / omega);
     rho = rho_new;
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) p_[i] = r_[i] + beta * (p_[i] - omega * v_[i]);
-    m.apply(p_.data(), phat_.data());
-    a.multiply(phat_.data(), v_.data());
-    alpha = rho / dot(rhat_.data(), v_.data(), n);
-    axpby(n, s_.data(), r_.data(), 1.0, v_.data(), -alpha);
-    const double snorm = std::sqrt(dot(s_.data(), s_.data(), n));
+    for (std::size_t i = 0; i < n; ++i) p[i] = r[i] + beta * (p[i] - omega * v[i]);
+    m.apply(p, phat);
+    a.multiply(phat, v);
+    alpha = rho / dot(rhat, v, n);
+    axpby(n, s, r, 1.0, v, -alpha);
+    const double snorm = std::sqrt(dot(s, s, n));
     stats.iterations = it;
     if (snorm <= tolerance * bnorm) {
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) x[i] += alpha * phat_[i];
+      for (std::size_t i = 0; i < n; ++i) x[i] += alpha * phat[i];
       stats.relative_residual = snorm / bnorm;
       stats.converged = true;
       return stats;
     }
-    m.apply(s_.data(), shat_.data());
-    a.multiply(shat_.data(), t_.data());
-    const double tt = dot(t_.data(), t_.data(), n);
-    omega = tt > 0.0 ? dot(t_.data(), s_.data(), n) / tt : 0.0;
+    m.apply(s, shat);
+    a.multiply(shat, t);
+    const double tt = dot(t, t, n);
+    omega = tt > 0.0 ? dot(t, s, n) / tt : 0.0;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      x[i] += alpha * phat_[i] + omega * shat_[i];
-      r_[i] = s_[i] - omega * t_[i];
+      x[i] += alpha * phat[i] + omega * shat[i];
+      r[i] = s[i] - omega * t[i];
     }
-    rnorm = std::sqrt(dot(r_.data(), r_.data(), n));
+    rnorm = std::sqrt(dot(r, r, n));
     stats.relative_residual = rnorm / bnorm;
     if (!std::isfinite(rnorm)) return stats;
     if (stats.relative_residual <= tolerance) { stats.converged = true; return stats; }

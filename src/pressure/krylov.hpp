@@ -1,9 +1,10 @@
 #pragma once
 // Preconditioned BiCGSTAB (van der Vorst 1992) with right preconditioning, for the
 // non-symmetric PPE, and its preconditioners: Jacobi (the paper's baseline) and ILU(0).
-// All work buffers are kept between calls: no allocation once warm.
+// No allocation once warm: the preconditioners keep their arrays, the solver borrows its own.
 #include <vector>
 
+#include "core/workspace.hpp"
 #include "pressure/sparse_matrix.hpp"
 
 namespace isph {
@@ -42,14 +43,9 @@ struct SolveStats {
   bool converged = false;
 };
 
-class BiCgStab {
- public:
-  // Solves A x = b to ||b - A x|| <= tolerance ||b||, starting from the x given.
-  SolveStats solve(const CsrMatrix& a, const Preconditioner& m, const double* b, double* x,
-                   double tolerance, int max_iterations);
-
- private:
-  std::vector<double> r_, rhat_, p_, v_, s_, t_, phat_, shat_;
-};
+// Solves A x = b to ||b - A x|| <= tolerance ||b||, starting from the x given. Its seven work
+// vectors of a.rows are borrowed from `workspace` for the solve.
+SolveStats bicgstab(const CsrMatrix& a, const Preconditioner& m, const double* b, double* x, double tolerance,
+                    int max_iterations, Workspace& workspace);
 
 }  // namespace isph

@@ -28,7 +28,7 @@ std::string to_string(LinearSolverKind kind) {
   return "?";
 }
 
-PpeSolver::PpeSolver(PpeSolverParameters params) : params_(params) {
+PpeSolver::PpeSolver(PpeSolverParameters params, Workspace& workspace) : params_(params), workspace_(&workspace) {
   switch (params.kind) {
     case LinearSolverKind::bicgstab_jacobi: preconditioner_ = std::make_unique<JacobiPreconditioner>(); break;
     case LinearSolverKind::bicgstab_ilu0: preconditioner_ = std::make_unique<Ilu0Preconditioner>(); break;
@@ -94,19 +94,12 @@ PpeSolveReport PpeSolver::solve_assembled(Particles& particles, int max_iteratio
   gather(particles);
   if (amg_) amg_->set_row_space(&system_.particle_map(), particles.size());
   preconditioner_->setup(system_.matrix());
-  report.stats = krylov_.solve(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(),
-                               params_.tolerance, max_iterations < 0 ? params_.max_iterations : max_iterations);
+  report.stats = bicgstab(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(), params_.tolerance,
+                          max_iterations < 0 ? params_.max_iterations : max_iterations, *workspace_);
   if (params_.clamp_negative) clamp_fluid_tension(particles);
   scatter(particles);
   report.unknowns = system_.unknowns();
   report.solve_seconds = seconds_since(t0);
-  return report;
-}
-
-PpeSolveReport PpeSolver::solve(const PpeInputs& in, Particles& particles) {
-  const double assembly = assemble(in);
-  PpeSolveReport report = solve_assembled(particles);
-  report.assembly_seconds = assembly;
   return report;
 }
 

@@ -36,19 +36,16 @@ struct PpeSolverParameters {
 struct PpeSolveReport {
   SolveStats stats;
   std::size_t unknowns = 0;
-  double assembly_seconds = 0.0;
   double solve_seconds = 0.0;
 };
 
 class PpeSolver {
  public:
-  explicit PpeSolver(PpeSolverParameters params);
+  // The Krylov solver's vectors are borrowed from `workspace` (which outlives the solver).
+  PpeSolver(PpeSolverParameters params, Workspace& workspace);
 
-  // assemble() then solve_assembled().
-  PpeSolveReport solve(const PpeInputs& in, Particles& particles);
-
-  // The steps of solve(), for a pressure that comes from elsewhere (the GNN modes):
-  // assembles the system at the current positions; its assembly time is returned.
+  // Assembles the system at the current positions (in every mode: the GNN modes take gamma, the
+  // rows and the residual from it); its assembly time is returned.
   double assemble(const PpeInputs& in);
   // Solves the assembled system from the pressure now in `particles` as the initial guess.
   PpeSolveReport solve_assembled(Particles& particles, int max_iterations = -1);
@@ -87,7 +84,7 @@ class PpeSolver {
   PpeSystem system_;
   std::unique_ptr<Preconditioner> preconditioner_;
   AmgPreconditioner* amg_ = nullptr;  // preconditioner_ when it is the AMG one
-  BiCgStab krylov_;
+  Workspace* workspace_;
   std::vector<double> x_, r_;
 };
 

@@ -55,7 +55,7 @@ Simulation::Simulation(const CaseConfig& config)
       cq_(kernel_.h()),
       cq_scheme_(config.scheme == "cq"),
       viscosity_(viscosity_parameters(config)),
-      ppe_(ppe_parameters(config)),
+      ppe_(ppe_parameters(config), workspace_),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
@@ -95,7 +95,7 @@ void Simulation::ensure_neighbours(bool allow_reorder) {
   search_.bin(particles_);
   if (allow_reorder && clock_.step - clock_.last_reorder_step >= reorder_interval) {
     search_.fluid_cell_order(particles_.n_fluid, order_);
-    particles_.permute_fluid(order_, scratch_d_, scratch_i_, scratch_u8_);
+    particles_.permute_fluid(order_, workspace_.borrow(1, particles_.n_fluid)[0]);
     ppe_.particles_renumbered();
     clock_.last_reorder_step = clock_.step;
     search_.bin(particles_);
@@ -141,28 +141,32 @@ StepReport Simulation::step() {
   const std::size_t n = P.size(), nf = P.n_fluid;
   const double dt = dt_, gy = gravity_y_;
   StepReport report;
-  for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_, &lu_, &lv_, &div_, &gx_, &gy_}) a->resize(n);
+  for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_}) a->resize(n);
   const OperatorContext ctx{P, pairs_};
 
   // 1. Predictor at r_n.
   compute_pairs(true);
   auto t0 = clock_type::now();
-  if (viscosity_.active()) {
-    if (viscosity_.needs_gradient()) ops_.prepare_gradient(ctx);
-    viscosity_.compute(ctx, ops_, lu_.data(), lv_.data());
-  } else {
-    std::fill(lu_.begin(), lu_.end(), 0.0);
-    std::fill(lv_.begin(), lv_.end(), 0.0);
-  }
-  timings_.operators += seconds_since(t0);
-  t0 = clock_type::now();
+  {
+    const Workspace::Lease viscous = workspace_.borrow(2, nf);
+    double *const lu = viscous[0], *const lv = viscous[1];
+    if (viscosity_.active()) {
+      if (viscosity_.needs_gradient()) ops_.prepare_gradient(ctx);
+      viscosity_.compute(ctx, ops_, lu, lv, workspace_);
+    } else {
+      std::fill(lu, lu + nf, 0.0);
+      std::fill(lv, lv + nf, 0.0);
+    }
+    timings_.operators += seconds_since(t0);
+    t0 = clock_type::now();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nf; ++i) {
-    xn_[i] = P.x[i]; yn_[i] = P.y[i]; un_[i] = P.u[i]; vn_[i] = P.v[i];
-    us_[i] = P.u[i] + lu_[i] * dt;
-    vs_[i] = P.v[i] + (gy + lv_[i]) * dt;
-    P.x[i] += us_[i] * dt;
-    P.y[i] += vs_[i] * dt;
+    for (std::size_t i = 0; i < nf; ++i) {
+      xn_[i] = P.x[i]; yn_[i] = P.y[i]; un_[i] = P.u[i]; vn_[i] = P.v[i];
+      us_[i] = P.u[i] + lu[i] * dt;
+      vs_[i] = P.v[i] + (gy + lv[i]) * dt;
+      P.x[i] += us_[i] * dt;
+      P.y[i] += vs_[i] * dt;
+    }
   }
   // The walls move to t_{n+1}: the pressure is found at r* ~ r_{n+1}.
   place_walls(static_cast<double>(clock_.step + 1) * dt);
@@ -181,53 +185,65 @@ StepReport Simulation::step() {
   detect_free_surface();
   hydrostatic_.compute(P, gy);
   ops_.prepare_gradient(ctx);
-  if (cq_scheme_) {
-    cq_.prepare(ctx, ops_);
-    cq_.divergence(ctx, us_.data(), vs_.data(), div_.data());
-    report.operator_fallbacks = cq_.fallback_count();
-  } else {
-    ops_.divergence(ctx, us_.data(), vs_.data(), div_.data());
-  }
-  timings_.operators += seconds_since(t0);
-  const double* laplacian = cq_scheme_ ? cq_.laplacian_coefficients().data() : nullptr;
-  PpeInputs in{P, pairs_, laplacian, ops_, div_.data(), dt, config_.alpha, 0.0, gy};
-  if (config_.surface_density_reference) {
-    fill_density_reference();
-    in.density_reference = density_reference_.data();
-  }
-  if (config_.surface_blend > 0.0) {
-    surface_dirichlet_share(P, detector_.density_ratio_threshold(), config_.surface_blend, dirichlet_share_);
-    in.dirichlet_share = dirichlet_share_.data();
-  }
-  if (config_.surface_pressure == "layer") {
-    surface_layer_pressure(P, pairs_, gy, surface_pressure_);
-    in.surface_pressure = surface_pressure_.data();
+  const double pressure_start = timings_.pressure();
+  {
+    const Workspace::Lease divergence = workspace_.borrow(1, nf);  // div u*, until the PPE is assembled
+    double* const div = divergence[0];
+    if (cq_scheme_) {
+      cq_.prepare(ctx, ops_);
+      cq_.divergence(ctx, us_.data(), vs_.data(), div);
+      report.operator_fallbacks = cq_.fallback_count();
+    } else {
+      ops_.divergence(ctx, us_.data(), vs_.data(), div);
+    }
+    timings_.operators += seconds_since(t0);
+    const double* laplacian = cq_scheme_ ? cq_.laplacian_coefficients().data() : nullptr;
+    PpeInputs in{P, pairs_, laplacian, ops_, div, dt, config_.alpha, 0.0, gy};
+    const Workspace::Lease options = workspace_.borrow(3, nf);  // the optional inputs, as configured
+    if (config_.surface_density_reference) {
+      fill_density_reference(options[0]);
+      in.density_reference = options[0];
+    }
+    if (config_.surface_blend > 0.0) {
+      surface_dirichlet_share(P, detector_.density_ratio_threshold(), config_.surface_blend, options[1]);
+      in.dirichlet_share = options[1];
+    }
+    if (config_.surface_pressure == "layer") {
+      surface_layer_pressure(P, pairs_, gy, options[2]);
+      in.surface_pressure = options[2];
+    }
+    timings_.assembly += ppe_.assemble(in);
   }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
-  solve_pressure(in, report);
+  solve_pressure(report);
+  report.pressure_seconds = timings_.pressure() - pressure_start;
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
   measure_persistence(report);
   if (record_) fill_record(p_previous_);
-  t0 = clock_type::now();
-  if (cq_scheme_) cq_.gradient(ctx, P.p.data(), gx_.data(), gy_.data());
-  else ops_.gradient(ctx, P.p.data(), gx_.data(), gy_.data());
-  timings_.operators += seconds_since(t0);
-  t0 = clock_type::now();
-  const double inv_rho = 1.0 / P.density;
+  {
+    const Workspace::Lease gradient = workspace_.borrow(2, nf);
+    double *const gx = gradient[0], *const gy_p = gradient[1];
+    t0 = clock_type::now();
+    if (cq_scheme_) cq_.gradient(ctx, P.p.data(), gx, gy_p);
+    else ops_.gradient(ctx, P.p.data(), gx, gy_p);
+    timings_.operators += seconds_since(t0);
+    t0 = clock_type::now();
+    const double inv_rho = 1.0 / P.density;
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nf; ++i) {
-    P.u[i] = us_[i] - dt * inv_rho * gx_[i];
-    P.v[i] = vs_[i] - dt * inv_rho * gy_[i];
-    P.x[i] = xn_[i] + 0.5 * (un_[i] + P.u[i]) * dt;
-    P.y[i] = yn_[i] + 0.5 * (vn_[i] + P.v[i]) * dt;
+    for (std::size_t i = 0; i < nf; ++i) {
+      P.u[i] = us_[i] - dt * inv_rho * gx[i];
+      P.v[i] = vs_[i] - dt * inv_rho * gy_p[i];
+      P.x[i] = xn_[i] + 0.5 * (un_[i] + P.u[i]) * dt;
+      P.y[i] = yn_[i] + 0.5 * (vn_[i] + P.v[i]) * dt;
+    }
+    timings_.rest += seconds_since(t0);
   }
-  timings_.rest += seconds_since(t0);
 
   // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
   compute_pairs(false);
   t0 = clock_type::now();
   compute_density_ratio(P, pairs_, kernel_, lattice_sum_, config_.dry_walls == "all" ? wall_wetness() : nullptr);
-  shifting_.apply(P, pairs_, dt);
+  shifting_.apply(P, pairs_, dt, workspace_);
   // Last, so that no later position change can move a particle into a wall.
   const BodyStates bodies = motions_.at(static_cast<double>(clock_.step + 1) * dt);
   const WallContactReport contact = enforce_wall_contact(P, scene_.solids, bodies);
@@ -257,19 +273,17 @@ const double* Simulation::wall_wetness() {
   return wall_wetness_.data();
 }
 
-void Simulation::fill_density_reference() {
+void Simulation::fill_density_reference(double* reference) const {
   const Particles& P = particles_;
   const std::size_t nf = P.n_fluid;
   const std::vector<double>& distance = hydrostatic_.surface_distance();
-  density_reference_.resize(nf);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i)  // surface particles have no source: p = 0 is imposed
-    density_reference_[i] = P.free_surface[i] ? 1.0 : rest_density_(distance[i]);
+    reference[i] = P.free_surface[i] ? 1.0 : rest_density_(distance[i]);
 }
 
-void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
+void Simulation::solve_pressure(StepReport& report) {
   Particles& P = particles_;
-  const double before = timings_.pressure();
   const double t_next = static_cast<double>(clock_.step + 1) * dt_;
   const auto take = [&](const PpeSolveReport& solve) {
     timings_.solve += solve.solve_seconds;
@@ -278,14 +292,9 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
     report.ppe_converged = solve.stats.converged;
   };
   if (config_.pressure == PressureMode::ppe || t_next < gnn_start_ - 0.5 * dt_) {
-    const PpeSolveReport solve = ppe_.solve(in, P);
-    timings_.assembly += solve.assembly_seconds;
-    take(solve);
+    take(ppe_.solve_assembled(P));
     report.pressure_source = PressureSource::ppe;
   } else {
-    // The system is assembled in every mode: it gives gamma, the free-surface and floating rows,
-    // the wall rows of Eq. (20) and the guard's residual.
-    timings_.assembly += ppe_.assemble(in);
     p_before_gnn_.assign(P.p.begin(), P.p.end());
     auto t0 = clock_type::now();
     // The previous step's pressure in this step's system: the yardstick of a prediction.
@@ -346,7 +355,6 @@ void Simulation::solve_pressure(const PpeInputs& in, StepReport& report) {
       report.pressure_source = PressureSource::guard_fallback;
     }
   }
-  report.pressure_seconds = timings_.pressure() - before;
 }
 
 void Simulation::measure_persistence(StepReport& report) const {

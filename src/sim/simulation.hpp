@@ -21,6 +21,7 @@
 #include "core/kernel.hpp"
 #include "core/neighbour_search.hpp"
 #include "core/particles.hpp"
+#include "core/workspace.hpp"
 #include "physics/conventional_operators.hpp"
 #include "physics/free_surface.hpp"
 #include "physics/quadratic_fit_operators.hpp"
@@ -144,17 +145,18 @@ class Simulation {
   void place_walls(double t);
   void fill_record(const std::vector<double>& p_previous);
   void measure_persistence(StepReport& report) const;
-  // density_reference_ from each fluid particle's distance to the free surface (see
+  // Per fluid particle, the density ratio at rest from its distance to the free surface (see
   // CaseConfig::surface_density_reference).
-  void fill_density_reference();
+  void fill_density_reference(double* reference) const;
   // The wall particles' wetness at the current positions, for the density ratio and the
   // free-surface detection (null when solver.dry_walls is off; physics/wall_wetness.hpp).
   const double* wall_wetness();
   // Free surface and density ratios at the current pairs, with the dry wall particles left out
   // as solver.dry_walls says.
   void detect_free_surface();
-  // The pressure at r* by the configured mode; fills the report's PPE and pressure fields.
-  void solve_pressure(const PpeInputs& in, StepReport& report);
+  // The pressure at r* by the configured mode, on the PPE system assembled there; fills the
+  // report's PPE fields.
+  void solve_pressure(StepReport& report);
 
   CaseConfig config_;
   Particles particles_;
@@ -169,6 +171,10 @@ class Simulation {
   ConventionalOperators ops_;
   QuadraticFitOperators cq_;
   bool cq_scheme_;
+  // The stages' temporaries (the viscous acceleration, the divergence and the PPE's optional
+  // inputs, the Krylov vectors, the pressure gradient, the shifts, the reordering's), lent to one
+  // stage at a time.
+  Workspace workspace_;
   ViscousAcceleration viscosity_;
   FreeSurfaceDetector detector_;
   HydrostaticReference hydrostatic_;
@@ -183,11 +189,9 @@ class Simulation {
   static constexpr std::int64_t reorder_interval = 25;
 
   // Scratch, reused every step.
-  std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_, lu_, lv_, div_, gx_, gy_;
-  std::vector<double> scratch_d_, p_previous_, p_before_gnn_, density_reference_, dirichlet_share_, surface_pressure_;
+  std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_;
+  std::vector<double> p_previous_, p_before_gnn_;
   std::vector<double> wall_wetness_;  // per wall particle
-  std::vector<std::int64_t> scratch_i_;
-  std::vector<std::uint8_t> scratch_u8_;
   std::vector<std::uint32_t> order_;
 };
 
