@@ -6,21 +6,20 @@
 
 namespace isph {
 
-void Particles::resize(std::size_t n) {
-  id.resize(n);
-  x.resize(n); y.resize(n); u.resize(n); v.resize(n); ax.resize(n); ay.resize(n);
-  p.resize(n); p_s.resize(n); free_surface.resize(n); density_ratio.resize(n);
-}
-
 void Particles::add(double px, double py, ParticleKind kind) {
   if (kind == ParticleKind::fluid && n_fluid != size())
     throw std::logic_error("fluid particles must be added before wall particles");
-  const std::size_t i = size();
-  resize(i + 1);
-  id[i] = static_cast<std::int64_t>(i);
-  x[i] = px; y[i] = py; u[i] = v[i] = ax[i] = ay[i] = p[i] = p_s[i] = 0.0;
-  free_surface[i] = 0; density_ratio[i] = 1.0;
-  if (kind == ParticleKind::fluid) ++n_fluid;
+  id.push_back(static_cast<std::int64_t>(size()));
+  x.push_back(px); y.push_back(py);
+  for (auto* a : {&u, &v, &p, &p_s}) a->push_back(0.0);
+  free_surface.push_back(0);
+  density_ratio.push_back(1.0);
+  if (kind == ParticleKind::fluid) {
+    ++n_fluid;
+  } else {
+    wall_ax.push_back(0.0);
+    wall_ay.push_back(0.0);
+  }
 }
 
 namespace {
@@ -43,7 +42,7 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, double* s
 
 void Particles::permute_fluid(const std::vector<std::uint32_t>& order, double* scratch) {
   apply(id, order, scratch);
-  for (auto* a : {&x, &y, &u, &v, &ax, &ay, &p, &p_s, &density_ratio}) apply(*a, order, scratch);
+  for (auto* a : {&x, &y, &u, &v, &p, &p_s, &density_ratio}) apply(*a, order, scratch);
   apply(free_surface, order, scratch);
 }
 

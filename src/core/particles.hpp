@@ -16,7 +16,9 @@ struct Particles {
   std::vector<std::int64_t> id;  // stable identity, survives reordering
   std::vector<double> x, y;      // position [m]
   std::vector<double> u, v;      // velocity [m/s] (walls: wall velocity)
-  std::vector<double> ax, ay;    // wall acceleration [m/s^2] (zero for fluid)
+  // Acceleration of the wall particles [m/s^2], wall particle i at [i - n_fluid] (the fluid's
+  // acceleration is not state).
+  std::vector<double> wall_ax, wall_ay;
   std::vector<double> p;         // pressure [Pa]
   std::vector<double> p_s;       // hydrostatic reference rho g z [Pa]
   std::vector<std::uint8_t> free_surface;  // 1 on free-surface particles
@@ -28,7 +30,6 @@ struct Particles {
   double volume() const { return dx * dx; }
   double mass() const { return density * dx * dx; }
 
-  void resize(std::size_t n);
   // Appends a particle; fluid particles must all be added before the first wall particle.
   void add(double px, double py, ParticleKind kind);
   // Reorders the fluid range by `order` (a permutation of [0, n_fluid)), through `scratch`

@@ -3,13 +3,15 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 
 #include "io/atomic_file.hpp"
 
 namespace isph {
 namespace {
 
-constexpr char kMagic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', '4'};
+// The last character is the layout's version: 5 keeps the accelerations of the wall particles only.
+constexpr char kMagic[8] = {'I', 'S', 'P', 'H', 'C', 'K', 'P', '5'};
 
 struct Writer {
   std::ostream& out;
@@ -51,7 +53,7 @@ struct Reader {
 
 template <class IO, class P>
 void particle_arrays(IO& io, P& p) {
-  io.vec(p.id); io.vec(p.x); io.vec(p.y); io.vec(p.u); io.vec(p.v); io.vec(p.ax); io.vec(p.ay);
+  io.vec(p.id); io.vec(p.x); io.vec(p.y); io.vec(p.u); io.vec(p.v); io.vec(p.wall_ax); io.vec(p.wall_ay);
   io.vec(p.p); io.vec(p.p_s); io.vec(p.free_surface); io.vec(p.density_ratio);
 }
 
@@ -84,6 +86,9 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   Reader r{in, path.string()};
   char magic[8];
   in.read(magic, sizeof(magic));
+  if (in && std::memcmp(magic, kMagic, sizeof(kMagic) - 1) == 0 && magic[7] != kMagic[7])
+    throw std::runtime_error(path.string() + ": checkpoint of layout " + std::string(1, magic[7]) + ", written by another version (this one reads layout " +
+                             std::string(1, kMagic[7]) + "); start the run afresh");
   r.need(bool(in) && std::memcmp(magic, kMagic, sizeof(kMagic)) == 0);
   Checkpoint c;
   r.str(c.case_fingerprint);
@@ -97,6 +102,7 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
                         c.particles.p.size(), c.particles.free_surface.size(), c.particles.density_ratio.size()})
     r.need(s == n);
   r.need(nf <= n);
+  r.need(c.particles.wall_ax.size() == n - nf && c.particles.wall_ay.size() == n - nf);
   r.vec(c.neighbours.x); r.vec(c.neighbours.y);
   r.need(c.neighbours.x.size() == c.neighbours.y.size());
   std::uint64_t nframes = 0;

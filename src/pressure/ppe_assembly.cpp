@@ -89,7 +89,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
       }
     } else {
       const double inv_s = 1.0 / wall_weight_sum_[i - nf];
-      const double gx = in.gravity_x - P.ax[i], gy = in.gravity_y - P.ay[i];
+      const double gx = in.gravity_x - P.wall_ax[i - nf], gy = in.gravity_y - P.wall_ay[i - nf];
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::uint32_t j = list.index[k];

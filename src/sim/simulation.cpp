@@ -75,8 +75,8 @@ void Simulation::place_walls(double t) {
     P.x[i] = scene_.wall_rest_x[k] + s.x;
     P.u[i] = s.u;
     P.v[i] = 0.0;
-    P.ax[i] = s.a;
-    P.ay[i] = 0.0;
+    P.wall_ax[k] = s.a;
+    P.wall_ay[k] = 0.0;
   }
 }
 
@@ -174,8 +174,8 @@ StepReport Simulation::step() {
   // velocity: u*_w = U_w + (g - a_w) dt, since their pressure gradient (Eq. 20) is rho (g - a_w).
   // The divergence of u* then sees the wall without a spurious source (still water stays still).
   for (std::size_t i = nf; i < n; ++i) {
-    us_[i] = P.u[i] + (0.0 - P.ax[i]) * dt;
-    vs_[i] = P.v[i] + (gy - P.ay[i]) * dt;
+    us_[i] = P.u[i] + (0.0 - P.wall_ax[i - nf]) * dt;
+    vs_[i] = P.v[i] + (gy - P.wall_ay[i - nf]) * dt;
   }
   timings_.rest += seconds_since(t0);
 
