@@ -38,7 +38,6 @@ expect unknown_pressure_mode "unknown pressure mode 'magic'" "$base" --set solve
 expect unknown_dry_walls "solver.dry_walls: unknown value 'wet'" "$base" --set solver.dry_walls=wet
 expect boolean_dry_walls "solver.dry_walls: must be a string" "$base" --set solver.dry_walls=true
 expect unknown_surface_pressure "solver.surface_pressure: unknown value 'half'" "$base" --set solver.surface_pressure=half
-expect layer_with_blend "cannot be combined with solver.surface_blend" "$base" --set solver.surface_pressure=layer --set solver.surface_blend=0.05
 expect gnn_without_model "needs a model file" "$base" --set solver.pressure=hybrid
 expect missing_model "$work/no_such_model.h5: no such file" "$base" --set solver.pressure=gnn --set solver.model="$work/no_such_model.h5"
 expect negative_gnn_start "solver.gnn_start: must not be negative" "$base" --set solver.pressure=gnn --set solver.model=m.h5 --set solver.gnn_start=-1

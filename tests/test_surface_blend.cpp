@@ -136,3 +136,56 @@ TEST(SurfaceBlend, RowsScaleTheirNeighboursAndSourceByOneMinusTheShare) {
     EXPECT_EQ(blended.rhs()[row], plain.rhs()[row]);
   }
 }
+
+// With a surface pressure T (solver.surface_pressure = "layer"), a blended row tends to p = T
+// instead of 0: the right-hand side gains s d T (d the kept diagonal), the matrix is the same, and
+// at s = 1 the row reads d p_i = d T_i. The layer pressure itself is given to the band's
+// particles too: under the flat surface, the row below the surface particles gets rho g dx / 2.
+TEST(SurfaceBlend, WithASurfacePressureTheBlendedRowsTendToIt) {
+  FlatTank t;
+  build(t);
+  const std::size_t nf = t.P.n_fluid;
+  std::vector<std::size_t> picked;
+  for (std::size_t i = 0; i < nf && picked.size() < 3; ++i)
+    if (!t.P.free_surface[i] && std::abs(t.P.y[i] - 0.25) < 0.011 && std::abs(t.P.x[i] - 0.3 - 0.2 * picked.size()) < 0.011)
+      picked.push_back(i);
+  ASSERT_EQ(picked.size(), 3u);
+  std::vector<double> share(nf, 0.0), target(nf, 0.0);
+  const double shares[3] = {0.25, 0.5, 1.0}, targets[3] = {40.0, 70.0, 90.0};
+  for (int k = 0; k < 3; ++k) { share[picked[k]] = shares[k]; target[picked[k]] = targets[k]; }
+  PpeInputs in = inputs(t);
+  in.dirichlet_share = share.data();
+  PpeSystem to_zero, to_target;
+  to_zero.assemble(in);
+  in.surface_pressure = target.data();
+  to_target.assemble(in);
+  ASSERT_EQ(to_target.matrix().nnz(), to_zero.matrix().nnz());
+  for (std::size_t k = 0; k < to_zero.matrix().nnz(); ++k) EXPECT_EQ(to_target.matrix().val[k], to_zero.matrix().val[k]);
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t i = picked[k];
+    const std::uint32_t r = to_zero.row_of(i);
+    const double d = entry(to_zero, i, i);
+    EXPECT_NEAR(to_target.rhs()[r], to_zero.rhs()[r] + shares[k] * d * targets[k], 1e-12 * d * targets[k]);
+  }
+  const std::uint32_t r = to_target.row_of(picked[2]);
+  EXPECT_NEAR(to_target.rhs()[r] / entry(to_target, picked[2], picked[2]), targets[2], 1e-12 * targets[2]);
+
+  // The layer pressure on the band: the fluid row just below the surface particles.
+  double top = 0.0;
+  for (std::size_t i = 0; i < nf; ++i) top = std::max(top, t.P.y[i]);
+  const double dx = t.P.dx;
+  std::vector<double> band(nf, 0.0), layer(nf, -1.0);
+  std::size_t in_band = 0;
+  for (std::size_t i = 0; i < nf; ++i)
+    if (std::abs(t.P.y[i] - (top - dx)) < 0.1 * dx && t.P.x[i] > 4 * dx && t.P.x[i] < 1.0 - 4 * dx && !t.P.free_surface[i]) {
+      band[i] = 0.5;
+      ++in_band;
+    }
+  ASSERT_GT(in_band, 30u);
+  surface_layer_pressure(t.P, t.pairs, -9.81, band.data(), layer.data());
+  const double expected = t.P.density * 9.81 * 0.5 * dx;
+  for (std::size_t i = 0; i < nf; ++i) {
+    if (band[i] > 0.0) EXPECT_NEAR(layer[i], expected, 0.01 * expected);
+    else if (!t.P.free_surface[i]) EXPECT_EQ(layer[i], 0.0);
+  }
+}

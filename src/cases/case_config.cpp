@@ -222,9 +222,6 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (c.surface_pressure != "zero" && c.surface_pressure != "layer")
     r.fail("solver.surface_pressure", r.where(root, "solver.surface_pressure"),
            fmt::format("unknown value '{}' (expected \"zero\" or \"layer\")", c.surface_pressure));
-  else if (c.surface_pressure == "layer" && c.surface_blend > 0.0)
-    r.fail("solver.surface_pressure", r.where(root, "solver.surface_pressure"),
-           "\"layer\" cannot be combined with solver.surface_blend > 0, whose blended rows tend to p = 0");
   if (!(c.shifting_speed_floor >= 0.0 && c.shifting_speed_floor <= 1.0))
     r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
            fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));

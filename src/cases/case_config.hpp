@@ -132,7 +132,8 @@ struct CaseConfig {
   // The Dirichlet value of the free-surface particles: "zero", p = 0 at their centres; "layer",
   // the hydrostatic pressure of the half spacing between a particle's centre and the surface above
   // it, rho0 g (dx / 2) max(0, n_y) with n the outward normal -sum_j grad_i W_ij normalised, so
-  // that p = 0 lies on the surface rather than dx/2 below it (README, "Clean pressure").
+  // that p = 0 lies on the surface rather than dx/2 below it (README, "Clean pressure"). With
+  // surface_blend, the blended rows tend to that value instead of 0.
   std::string surface_pressure = "zero";
   bool clamp_negative_pressure = true;
   bool shifting = true;

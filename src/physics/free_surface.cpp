@@ -189,7 +189,7 @@ void HydrostaticReference::compute(Particles& particles, double gravity_y) {
 }
 
 void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y,
-                            double* pressure) {
+                            const double* dirichlet_share, double* pressure) {
   const NeighbourList& list = pairs.neighbours;
   const std::size_t nf = particles.n_fluid;
   const double layer = particles.density * (-gravity_y) * 0.5 * particles.dx;
@@ -198,7 +198,7 @@ void surface_layer_pressure(const Particles& particles, const PairGeometry& pair
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nf; ++i) {
     pressure[i] = 0.0;
-    if (!particles.free_surface[i]) continue;
+    if (!particles.free_surface[i] && !(dirichlet_share && dirichlet_share[i] > 0.0)) continue;
     double nx = 0.0, ny = 0.0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::uint32_t j = list.index[k];

@@ -54,8 +54,11 @@ void surface_dirichlet_share(const Particles& particles, double threshold, doubl
 // Per fluid particle, the pressure of the layer between a free-surface particle's centre and the
 // surface dx/2 beyond it: rho g (dx / 2) max(0, n_y), n = -sum_j F_ij r_ij / |...| the outward
 // normal (gravity along -y, g = -gravity_y); 0 off the free surface and where n is undefined.
+// Where a Dirichlet share is given (surface_dirichlet_share; nullable), the particles of the band
+// under the surface with a share above 0 get it too: the value their blended rows tend to.
 // `pressure` has particles.n_fluid entries.
-void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y, double* pressure);
+void surface_layer_pressure(const Particles& particles, const PairGeometry& pairs, double gravity_y,
+                            const double* dirichlet_share, double* pressure);
 
 // p_s = rho * g * z on fluid particles (0 on free-surface and wall particles), with g = -gravity_y.
 class HydrostaticReference {

@@ -86,6 +86,8 @@ void PpeSystem::assemble(const PpeInputs& in) {
         const double keep = 1.0 - in.dirichlet_share[i];
         for (std::uint32_t a = 1; a < len; ++a) val[a] *= keep;
         rhs *= keep;
+        // The Dirichlet row the blend tends to: p_i = the surface pressure given (0 without one).
+        if (in.surface_pressure) rhs += in.dirichlet_share[i] * diag * in.surface_pressure[i];
       }
     } else {
       const double inv_s = 1.0 / wall_weight_sum_[i - nf];

@@ -5,7 +5,8 @@
 //        gamma_i = alpha rho0 (1 - rho*_i/rho0) / dt + (1 - alpha) rho0 div u*_i
 //   free-surface fluid: p_i = 0, or the given surface pressure (Dirichlet; not an unknown)
 //   fluid i with a Dirichlet share s_i (a band under the surface, optional): the interior row's
-//        off-diagonal entries and right-hand side times (1 - s_i), its diagonal kept
+//        off-diagonal entries and right-hand side times (1 - s_i), its diagonal d_i kept, and
+//        s_i d_i T_i added to the right-hand side, T_i the given surface pressure (0 without)
 //   wall particle w with fluid neighbours f:
 //        p_w - sum_f W_wf p_f / sum_f W_wf = rho0 (g - a_w) . sum_f (r_w - r_f) W_wf / sum_f W_wf
 //   wall particle without fluid neighbours: p_w = 0 (not an unknown)
@@ -41,11 +42,13 @@ struct PpeInputs {
   // Per fluid particle, the density ratio it has at rest (below 1 under a free surface), the
   // reference of the density-error share of the source; nullptr: 1 everywhere.
   const double* density_reference = nullptr;
-  // Per fluid particle, the share s in [0, 1] of the Dirichlet row p = 0 in a row off the free
-  // surface: (1 - s) times the interior row, with the diagonal kept, so that s = 1 gives p = 0
+  // Per fluid particle, the share s in [0, 1] of the Dirichlet row p = T (T the surface pressure
+  // below, 0 without one) in a row off the free surface: (1 - s) times the interior row, with the
+  // diagonal d kept, plus s d T on the right-hand side, so that s = 1 gives p = T
   // (CaseConfig::surface_blend); nullptr: 0 everywhere.
   const double* dirichlet_share = nullptr;
-  // Per fluid particle, the pressure prescribed where it is on the free surface; nullptr: 0.
+  // Per fluid particle, the pressure prescribed where it is on the free surface, and the value a
+  // blended row tends to; nullptr: 0.
   const double* surface_pressure = nullptr;
 };
 

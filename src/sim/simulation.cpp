@@ -209,7 +209,7 @@ StepReport Simulation::step() {
       in.dirichlet_share = options[1];
     }
     if (config_.surface_pressure == "layer") {
-      surface_layer_pressure(P, pairs_, gy, options[2]);
+      surface_layer_pressure(P, pairs_, gy, in.dirichlet_share, options[2]);
       in.surface_pressure = options[2];
     }
     timings_.assembly += ppe_.assemble(in);
