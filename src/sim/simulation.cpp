@@ -222,17 +222,17 @@ StepReport Simulation::step() {
   if (record_) fill_record(p_previous_);
   {
     const Workspace::Lease gradient = workspace_.borrow(2, nf);
-    double *const gx = gradient[0], *const gy_p = gradient[1];
+    double *const grad_x = gradient[0], *const grad_y = gradient[1];  // of the pressure
     t0 = clock_type::now();
-    if (cq_scheme_) cq_.gradient(ctx, P.p.data(), gx, gy_p);
-    else ops_.gradient(ctx, P.p.data(), gx, gy_p);
+    if (cq_scheme_) cq_.gradient(ctx, P.p.data(), grad_x, grad_y);
+    else ops_.gradient(ctx, P.p.data(), grad_x, grad_y);
     timings_.operators += seconds_since(t0);
     t0 = clock_type::now();
     const double inv_rho = 1.0 / P.density;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < nf; ++i) {
-      P.u[i] = us_[i] - dt * inv_rho * gx[i];
-      P.v[i] = vs_[i] - dt * inv_rho * gy_p[i];
+      P.u[i] = us_[i] - dt * inv_rho * grad_x[i];
+      P.v[i] = vs_[i] - dt * inv_rho * grad_y[i];
       P.x[i] = xn_[i] + 0.5 * (un_[i] + P.u[i]) * dt;
       P.y[i] = yn_[i] + 0.5 * (vn_[i] + P.v[i]) * dt;
     }
