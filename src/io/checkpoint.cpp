@@ -87,8 +87,9 @@ Checkpoint load_checkpoint(const std::filesystem::path& path) {
   char magic[8];
   in.read(magic, sizeof(magic));
   if (in && std::memcmp(magic, kMagic, sizeof(kMagic) - 1) == 0 && magic[7] != kMagic[7])
-    throw std::runtime_error(path.string() + ": checkpoint of layout " + std::string(1, magic[7]) + ", written by another version (this one reads layout " +
-                             std::string(1, kMagic[7]) + "); start the run afresh");
+    throw std::runtime_error(path.string() + ": checkpoint of layout " + std::string(1, magic[7]) +
+                             ", written by another version (this one reads layout " + std::string(1, kMagic[7]) +
+                             "); start the run afresh");
   r.need(bool(in) && std::memcmp(magic, kMagic, sizeof(kMagic)) == 0);
   Checkpoint c;
   r.str(c.case_fingerprint);
