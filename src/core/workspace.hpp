@@ -25,7 +25,6 @@ class Workspace {
     ~Lease() { ws_->release(first_, count_); }
     // The k-th borrowed array, of at least the size asked for.
     double* operator[](std::size_t k) const { return ws_->arrays_[first_ + k].data(); }
-    std::size_t size() const { return count_; }
 
    private:
     friend class Workspace;

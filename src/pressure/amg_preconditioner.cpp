@@ -14,7 +14,6 @@
 
 #include "core/work_array.hpp"
 
-
 namespace isph {
 
 namespace {
