@@ -13,6 +13,7 @@ add_executable(isph_unit_tests
   test_wall_wetness.cpp
   test_surface_blend.cpp
   test_ppe_assembly.cpp
+  test_shifting.cpp
 )
 target_link_libraries(isph_unit_tests PRIVATE isph_core GTest::gtest_main)
 gtest_discover_tests(isph_unit_tests)

@@ -1,5 +1,7 @@
 #pragma once
 // Helpers for the physics tests: run a case in memory and read the reference data.
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -9,6 +11,25 @@
 #include "cases/case_config.hpp"
 
 namespace isph::test {
+
+// The clean-pressure issue's noise measures of a signal p sampled every step: rms(p - p_bar) and
+// std(p_bar), p_bar the centred moving average over 2 half + 1 samples, over the samples whose
+// window lies inside [first, end).
+inline std::pair<double, double> moving_average_split(const std::vector<double>& p, std::size_t first, std::size_t half) {
+  double s2 = 0.0, m = 0.0, m2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = first + half; i + half < p.size(); ++i) {
+    double mean = 0.0;
+    for (std::size_t k = i - half; k <= i + half; ++k) mean += p[k];
+    mean /= double(2 * half + 1);
+    s2 += (p[i] - mean) * (p[i] - mean);
+    m += mean;
+    m2 += mean * mean;
+    ++n;
+  }
+  const double mean_of_mean = m / double(n);
+  return {std::sqrt(s2 / double(n)), std::sqrt(std::max(m2 / double(n) - mean_of_mean * mean_of_mean, 0.0))};
+}
 
 // Rows of a two-column CSV file with a header line.
 inline std::vector<std::pair<double, double>> read_two_columns(const std::string& path) {

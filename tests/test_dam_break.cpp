@@ -65,14 +65,17 @@ TEST_P(LobovskyScheme, SensorOneAndVolume) {
   // Lobovsky et al. (2014), H = 300 mm, H/dx = 30, the shipped case file: sensor 1 (right wall,
   // y = 3 mm) is hit at t sqrt(g/H) = 2.43-2.46 in the experiment; accepted window 2.3-2.6. The
   // mean pressure over t sqrt(g/H) in [3, 5], after the stochastic first peak, is the robust level:
-  // 0.724 rho g H in the experiment, within 15 %. Volume within 1 %.
+  // 0.724 rho g H in the experiment, within 15 %. Volume within 1 %. The noise of sensor 1 over
+  // that window, rms(p - p_bar) with p_bar its centred moving average over 0.1 in t sqrt(g/H)
+  // (the clean-pressure issue's hf rms), below 0.1 rho g H: twice the target; the largest
+  // of 5 perturbed runs was 0.071 (conventional) and 0.090 (cq), against 0.24-0.27 (medians)
+  // before the clean-pressure changes.
   const double H = 0.3, g = 9.81;
   isph::CaseConfig c = isph::load_case(ISPH_CASES_DIR "/dam_break_lobovsky_h300.toml",
                                        {"resolution.dx=0.01", std::string("solver.scheme=\"") + GetParam().scheme + "\""});
   const double t_end = GetParam().end * std::sqrt(H / g);
   isph::Simulation sim(c);
-  double level_sum = 0.0;
-  int level_count = 0;
+  std::vector<double> level;  // p / (rho g H) at sensor 1, every step of t sqrt(g/H) in [3, 5]
   const double v0 = isph::compute_diagnostics(sim, {}).volume;
   double impact = -1.0, volume_error = 0.0;
   const isph::ProbeConfig& sensor1 = c.probes.at(0);
@@ -85,15 +88,20 @@ TEST_P(LobovskyScheme, SensorOneAndVolume) {
     const double p = isph::sample_pressure(sim.particles(), search, sim.kernel(), sensor1.x, sensor1.y);
     const double T = sim.time() * std::sqrt(g / H);
     if (impact < 0.0 && p > 0.2 * c.density * g * H) impact = T;
-    if (T >= 3.0 && T <= 5.0) { level_sum += p / (c.density * g * H); ++level_count; }
+    if (T >= 3.0 && T <= 5.0) level.push_back(p / (c.density * g * H));
     volume_error = std::max(volume_error, std::abs(isph::compute_diagnostics(sim, r).volume / v0 - 1.0));
   }
+  ASSERT_GT(level.size(), 100u);
+  double mean = 0.0;
+  for (double v : level) mean += v;
+  mean /= double(level.size());
+  const auto half = static_cast<std::size_t>(std::llround(0.05 / (sim.dt() * std::sqrt(g / H))));
+  const double hf_rms = isph::test::moving_average_split(level, 0, half).first;
   std::printf("Lobovsky H/dx = 30, %s scheme to t sqrt(g/H) = %.0f: sensor 1 hit at %.3f, mean p/(rho g H) over [3, 5] %.3f, "
-              "volume error %.3f %%\n", GetParam().scheme, GetParam().end, impact,
-              level_count ? level_sum / level_count : 0.0, 100 * volume_error);
+              "hf rms %.3f, volume error %.3f %%\n", GetParam().scheme, GetParam().end, impact, mean, hf_rms, 100 * volume_error);
   EXPECT_GE(impact, 2.3);
   EXPECT_LE(impact, 2.6);
-  ASSERT_GT(level_count, 0);
-  EXPECT_NEAR(level_sum / level_count, 0.724, 0.15 * 0.724);
+  EXPECT_NEAR(mean, 0.724, 0.15 * 0.724);
+  EXPECT_LT(hf_rms, 0.1);
   EXPECT_LT(volume_error, 0.01);
 }

@@ -32,24 +32,6 @@ struct NoiseResult {
   double noise_index = 0.0, gauge_hf_rms = 0.0, persistence = 0.0;
 };
 
-// rms(p - p_bar) and std(p_bar) over the samples whose centred window of 2 half + 1 samples lies
-// inside [first, end).
-std::pair<double, double> moving_average_split(const std::vector<double>& p, std::size_t first, std::size_t half) {
-  double s2 = 0.0, m = 0.0, m2 = 0.0;
-  std::size_t n = 0;
-  for (std::size_t i = first + half; i + half < p.size(); ++i) {
-    double mean = 0.0;
-    for (std::size_t k = i - half; k <= i + half; ++k) mean += p[k];
-    mean /= double(2 * half + 1);
-    s2 += (p[i] - mean) * (p[i] - mean);
-    m += mean;
-    m2 += mean * mean;
-    ++n;
-  }
-  const double mean_of_mean = m / double(n);
-  return {std::sqrt(s2 / double(n)), std::sqrt(std::max(m2 / double(n) - mean_of_mean * mean_of_mean, 0.0))};
-}
-
 // The noise measures of a run of c over t in [1, last_time] s, from its probes "left_wall_pressure"
 // and "left_wall" sampled every step.
 NoiseResult measure_noise(const CaseConfig& c, double last_time) {
@@ -79,10 +61,10 @@ NoiseResult measure_noise(const CaseConfig& c, double last_time) {
     gauge.push_back(v.at(gauge_probe));
   }
   const auto half = static_cast<std::size_t>(std::llround(0.025 / sim.dt()));
-  const auto [p_hf, p_signal] = moving_average_split(pressure, first - 1, half);
+  const auto [p_hf, p_signal] = test::moving_average_split(pressure, first - 1, half);
   NoiseResult r;
   r.noise_index = p_hf / p_signal;
-  r.gauge_hf_rms = moving_average_split(gauge, first - 1, half).first;
+  r.gauge_hf_rms = test::moving_average_split(gauge, first - 1, half).first;
   r.persistence = persistence_sum / double(persistence_steps);
   return r;
 }

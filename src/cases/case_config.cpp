@@ -136,6 +136,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.shifting_coefficient", c.shifting_coefficient);
   get(r, root, "solver.free_surface_shifting", c.free_surface_shifting);
   get(r, root, "solver.shifting_speed_floor", c.shifting_speed_floor);
+  get(r, root, "solver.shifting_pressure_coefficient", c.shifting_pressure_coefficient);
 }
 
 void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
@@ -226,6 +227,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
     r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
            fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));
   if (c.shifting_coefficient < 0.0) r.fail("solver.shifting_coefficient", r.where(root, "solver.shifting_coefficient"), "must not be negative");
+  if (!(c.shifting_pressure_coefficient >= 0.0))
+    r.fail("solver.shifting_pressure_coefficient", r.where(root, "solver.shifting_pressure_coefficient"),
+           fmt::format("must not be negative (got {})", c.shifting_pressure_coefficient));
 }
 
 void validate_dam_break(const Reader& r, const toml::table& root, const CaseConfig& c) {

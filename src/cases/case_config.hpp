@@ -140,6 +140,7 @@ struct CaseConfig {
   double shifting_coefficient = 2.0;
   bool free_surface_shifting = true;
   double shifting_speed_floor = 0.0;  // the fraction of the largest fluid speed below which D stops falling
+  double shifting_pressure_coefficient = 0.0;  // B: D gains B max(p, 0) dt^2 / rho
   // [[probes]], [[obstacles]]
   std::vector<ProbeConfig> probes;
   std::vector<ObstacleConfig> obstacles;

@@ -125,6 +125,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "shifting_coefficient", Type::number, kAll, 0},
       {"solver", "free_surface_shifting", Type::boolean, kAll, 0},
       {"solver", "shifting_speed_floor", Type::number, kAll, 0},
+      {"solver", "shifting_pressure_coefficient", Type::number, kAll, 0},
   };
   return keys;
 }

@@ -40,7 +40,7 @@ void ParticleShifting::apply(Particles& P, const PairGeometry& pg, double dt, Wo
       nx += f * rx; ny += f * ry;
     }
     const double speed = std::max(std::sqrt(P.u[i] * P.u[i] + P.v[i] * P.v[i]), speed_floor);
-    const double D = params_.coefficient * h_ * speed * dt;
+    const double D = params_.coefficient * h_ * speed * dt + params_.pressure_coefficient * std::max(P.p[i], 0.0) * dt * dt / P.density;
     double dx = -D * vol * cx, dy = -D * vol * cy;
     if (near || P.free_surface[i]) {
       const double nn = std::sqrt(nx * nx + ny * ny);

@@ -35,6 +35,7 @@ ShiftingParameters shifting_parameters(const CaseConfig& c) {
   s.coefficient = c.shifting_coefficient;
   s.free_surface = c.free_surface_shifting;
   s.speed_floor = c.shifting_speed_floor;
+  s.pressure_coefficient = c.shifting_pressure_coefficient;
   return s;
 }
 
