@@ -14,6 +14,7 @@ add_executable(isph_unit_tests
   test_surface_blend.cpp
   test_ppe_assembly.cpp
   test_shifting.cpp
+  test_wall_rows.cpp
 )
 target_link_libraries(isph_unit_tests PRIVATE isph_core GTest::gtest_main)
 gtest_discover_tests(isph_unit_tests)

@@ -18,43 +18,13 @@
 #include "physics/conventional_operators.hpp"
 #include "physics/free_surface.hpp"
 #include "physics/pair_geometry.hpp"
+#include "flat_tank.hpp"
 #include "physics_helpers.hpp"
 #include "pressure/ppe_assembly.hpp"
 
 using namespace isph;
 
 namespace {
-
-struct FlatTank {
-  Scene scene;
-  Particles P;
-  NeighbourList candidates;
-  PairGeometry pairs;
-  CubicSpline2D kernel{1.3 * 0.02};
-  ConventionalOperators operators{kernel.h()};
-  std::vector<double> laplacian, divergence;
-};
-
-void build(FlatTank& t) {
-  const CaseConfig c = parse_case(isph::test::sloshing_s32_tank_toml() + "[time]\nend = 1.0\n", "tank.toml", {});
-  Particles full;
-  t.scene = build_scene(c, 0.0, full);
-  t.P = full;
-  const double radius = t.kernel.support() + 0.5 * full.dx;
-  NeighbourSearch search(t.scene.grid(), radius);
-  search.bin(t.P);
-  search.build(t.P, radius, t.candidates);
-  t.pairs.compute(t.P, t.candidates, t.kernel);
-  FreeSurfaceDetector().detect(t.P, t.pairs, t.kernel, lattice_kernel_sum(t.kernel, full.dx));
-  t.operators.laplacian_coefficients(OperatorContext{t.P, t.pairs}, t.laplacian);
-  // A small divergence everywhere, so that the right-hand side is not zero.
-  t.divergence.assign(t.P.size(), 0.0);
-  for (std::size_t i = 0; i < t.P.n_fluid; ++i) t.divergence[i] = 0.01 * std::sin(37.0 * t.P.x[i] + 11.0 * t.P.y[i]);
-}
-
-PpeInputs inputs(const FlatTank& t) {
-  return PpeInputs{t.P, t.pairs, t.laplacian.data(), t.operators, t.divergence.data(), 1e-3, 0.1, 0.0, -9.81};
-}
 
 // Entry (row of i, column of particle j), 0 if absent.
 double entry(const PpeSystem& s, std::size_t i, std::size_t j) {
@@ -84,12 +54,12 @@ TEST(SurfaceBlend, ShareRampsFromOneAtTheThresholdToZeroAtTheBandsEnd) {
 }
 
 TEST(SurfaceBlend, RowsScaleTheirNeighboursAndSourceByOneMinusTheShare) {
-  FlatTank t;
-  build(t);
+  test::FlatTank t;
+  test::build(t);
   PpeSystem plain, zero, blended;
-  plain.assemble(inputs(t));
+  plain.assemble(test::inputs(t));
   std::vector<double> share(t.P.n_fluid, 0.0);
-  PpeInputs in0 = inputs(t);
+  PpeInputs in0 = test::inputs(t);
   in0.dirichlet_share = share.data();
   zero.assemble(in0);
   ASSERT_EQ(zero.unknowns(), plain.unknowns());
@@ -104,7 +74,7 @@ TEST(SurfaceBlend, RowsScaleTheirNeighboursAndSourceByOneMinusTheShare) {
   ASSERT_EQ(picked.size(), 3u);
   const double shares[3] = {0.25, 0.5, 1.0};
   for (int k = 0; k < 3; ++k) share[picked[k]] = shares[k];
-  PpeInputs in = inputs(t);
+  PpeInputs in = test::inputs(t);
   in.dirichlet_share = share.data();
   blended.assemble(in);
   ASSERT_EQ(blended.unknowns(), plain.unknowns());
@@ -142,8 +112,8 @@ TEST(SurfaceBlend, RowsScaleTheirNeighboursAndSourceByOneMinusTheShare) {
 // at s = 1 the row reads d p_i = d T_i. The layer pressure itself is given to the band's
 // particles too: under the flat surface, the row below the surface particles gets rho g dx / 2.
 TEST(SurfaceBlend, WithASurfacePressureTheBlendedRowsTendToIt) {
-  FlatTank t;
-  build(t);
+  test::FlatTank t;
+  test::build(t);
   const std::size_t nf = t.P.n_fluid;
   std::vector<std::size_t> picked;
   for (std::size_t i = 0; i < nf && picked.size() < 3; ++i)
@@ -153,7 +123,7 @@ TEST(SurfaceBlend, WithASurfacePressureTheBlendedRowsTendToIt) {
   std::vector<double> share(nf, 0.0), target(nf, 0.0);
   const double shares[3] = {0.25, 0.5, 1.0}, targets[3] = {40.0, 70.0, 90.0};
   for (int k = 0; k < 3; ++k) { share[picked[k]] = shares[k]; target[picked[k]] = targets[k]; }
-  PpeInputs in = inputs(t);
+  PpeInputs in = test::inputs(t);
   in.dirichlet_share = share.data();
   PpeSystem to_zero, to_target;
   to_zero.assemble(in);

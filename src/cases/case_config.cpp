@@ -129,6 +129,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.alpha", c.alpha);
   get(r, root, "solver.surface_blend", c.surface_blend);
   get(r, root, "solver.surface_pressure", c.surface_pressure);
+  get(r, root, "solver.wall_normal_velocity", c.wall_normal_velocity);
   get(r, root, "solver.surface_density_reference", c.surface_density_reference);
   get(r, root, "solver.dry_walls", c.dry_walls);
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);

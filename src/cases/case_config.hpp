@@ -135,6 +135,7 @@ struct CaseConfig {
   // that p = 0 lies on the surface rather than dx/2 below it (README, "Clean pressure"). With
   // surface_blend, the blended rows tend to that value instead of 0.
   std::string surface_pressure = "zero";
+  bool wall_normal_velocity = false;  // the wall rows also stop the fluid's normal velocity relative to the wall
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;

@@ -92,12 +92,19 @@ void PpeSystem::assemble(const PpeInputs& in) {
     } else {
       const double inv_s = 1.0 / wall_weight_sum_[i - nf];
       const double gx = in.gravity_x - P.wall_ax[i - nf], gy = in.gravity_y - P.wall_ay[i - nf];
+      const bool normal_velocity = in.u_star && in.v_star && in.wall_normal_x && in.wall_normal_y;
+      const double nx = normal_velocity ? in.wall_normal_x[i - nf] : 0.0, ny = normal_velocity ? in.wall_normal_y[i - nf] : 0.0;
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::uint32_t j = list.index[k];
         const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
         const double w = pg.w(rx, ry) * inv_s;
         rhs += rho0 * w * (gx * rx + gy * ry);
+        if (normal_velocity) {
+          const double dn = -(rx * nx + ry * ny);
+          const double un = (in.u_star[j] - in.u_star[i]) * nx + (in.v_star[j] - in.v_star[i]) * ny;
+          rhs -= rho0 * w * dn * un / dt;
+        }
         const std::uint32_t rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
         else rhs += w * prescribed(j);

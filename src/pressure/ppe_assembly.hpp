@@ -9,6 +9,8 @@
 //        s_i d_i T_i added to the right-hand side, T_i the given surface pressure (0 without)
 //   wall particle w with fluid neighbours f:
 //        p_w - sum_f W_wf p_f / sum_f W_wf = rho0 (g - a_w) . sum_f (r_w - r_f) W_wf / sum_f W_wf
+//        (optionally plus sum_f W_wf [-rho0 d_n (u*_f - u*_w).n / dt] / sum_f W_wf, the normal-velocity
+//        term of PpeInputs::u_star below)
 //   wall particle without fluid neighbours: p_w = 0 (not an unknown)
 // Wall rows are scaled by the mean fluid diagonal so that both kinds of rows weigh alike in the
 // residual norm.
@@ -50,6 +52,14 @@ struct PpeInputs {
   // Per fluid particle, the pressure prescribed where it is on the free surface, and the value a
   // blended row tends to; nullptr: 0.
   const double* surface_pressure = nullptr;
+  // Where all four are given: u* on every particle, and per wall particle (index i - n_fluid) the
+  // unit normal into the fluid. The wall row then adds, per fluid neighbour f, the pressure step
+  // -rho0 d_n (u*_f - u*_w).n / dt across d_n = (r_f - r_w).n that the projection needs to bring
+  // the normal velocity relative to the wall to zero (the Neumann condition of the projection).
+  const double* u_star = nullptr;
+  const double* v_star = nullptr;
+  const double* wall_normal_x = nullptr;
+  const double* wall_normal_y = nullptr;
 };
 
 class PpeSystem {

@@ -143,6 +143,15 @@ StepReport Simulation::step() {
   const double dt = dt_, gy = gravity_y_;
   StepReport report;
   for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_}) a->resize(n);
+  if (config_.wall_normal_velocity && wall_normal_x_.size() != scene_.wall_mirror_x.size()) {
+    const std::size_t walls = scene_.wall_mirror_x.size();
+    wall_normal_x_.assign(walls, 0.0);
+    wall_normal_y_.assign(walls, 0.0);
+    for (std::size_t k = 0; k < walls; ++k) {
+      const double mx = scene_.wall_mirror_x[k], my = scene_.wall_mirror_y[k], m = std::hypot(mx, my);
+      if (m > 0.0) { wall_normal_x_[k] = mx / m; wall_normal_y_[k] = my / m; }
+    }
+  }
   const OperatorContext ctx{P, pairs_};
 
   // 1. Predictor at r_n.
@@ -200,6 +209,12 @@ StepReport Simulation::step() {
     timings_.operators += seconds_since(t0);
     const double* laplacian = cq_scheme_ ? cq_.laplacian_coefficients().data() : nullptr;
     PpeInputs in{P, pairs_, laplacian, ops_, div, dt, config_.alpha, 0.0, gy};
+    if (config_.wall_normal_velocity) {
+      in.u_star = us_.data();
+      in.v_star = vs_.data();
+      in.wall_normal_x = wall_normal_x_.data();
+      in.wall_normal_y = wall_normal_y_.data();
+    }
     const Workspace::Lease options = workspace_.borrow(3, nf);  // the optional inputs, as configured
     if (config_.surface_density_reference) {
       fill_density_reference(options[0]);

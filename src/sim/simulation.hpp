@@ -190,6 +190,7 @@ class Simulation {
 
   // Scratch, reused every step.
   std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_;
+  std::vector<double> wall_normal_x_, wall_normal_y_;  // per wall particle, into the fluid
   std::vector<double> p_previous_, p_before_gnn_;
   std::vector<double> wall_wetness_;  // per wall particle
   std::vector<std::uint32_t> order_;
