@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "physics_helpers.hpp"
 #include "sim/observers.hpp"
