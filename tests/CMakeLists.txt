@@ -15,6 +15,7 @@ add_executable(isph_unit_tests
   test_ppe_assembly.cpp
   test_shifting.cpp
   test_wall_rows.cpp
+  test_wall_contact.cpp
 )
 target_link_libraries(isph_unit_tests PRIVATE isph_core GTest::gtest_main)
 gtest_discover_tests(isph_unit_tests)

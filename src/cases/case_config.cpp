@@ -130,6 +130,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.surface_blend", c.surface_blend);
   get(r, root, "solver.surface_pressure", c.surface_pressure);
   get(r, root, "solver.wall_normal_velocity", c.wall_normal_velocity);
+  get(r, root, "solver.wall_contact_ramp", c.wall_contact_ramp);
   get(r, root, "solver.surface_density_reference", c.surface_density_reference);
   get(r, root, "solver.dry_walls", c.dry_walls);
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);
@@ -228,6 +229,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
     r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
            fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));
   if (c.shifting_coefficient < 0.0) r.fail("solver.shifting_coefficient", r.where(root, "solver.shifting_coefficient"), "must not be negative");
+  if (!(c.wall_contact_ramp >= 0.0 && c.wall_contact_ramp <= 2.0))
+    r.fail("solver.wall_contact_ramp", r.where(root, "solver.wall_contact_ramp"),
+           fmt::format("must lie in [0, 2] (in units of dx; got {})", c.wall_contact_ramp));
   if (!(c.shifting_pressure_coefficient >= 0.0))
     r.fail("solver.shifting_pressure_coefficient", r.where(root, "solver.shifting_pressure_coefficient"),
            fmt::format("must not be negative (got {})", c.shifting_pressure_coefficient));

@@ -136,6 +136,7 @@ struct CaseConfig {
   // surface_blend, the blended rows tend to that value instead of 0.
   std::string surface_pressure = "zero";
   bool wall_normal_velocity = false;  // the wall rows also stop the fluid's normal velocity relative to the wall
+  double wall_contact_ramp = 0.0;  // [dx] the wall contact slows approaching water from dx/2 + this, a limiter
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;

@@ -4,9 +4,9 @@
 
 namespace isph {
 
-WallContactReport enforce_wall_contact(Particles& P, const std::vector<Solid>& solids, const BodyStates& bodies) {
+WallContactReport enforce_wall_contact(Particles& P, const std::vector<Solid>& solids, const BodyStates& bodies, double ramp) {
   const std::size_t nf = P.n_fluid;
-  const double contact = 0.5 * P.dx, closest = 0.25 * P.dx;
+  const double full = 0.5 * P.dx, width = ramp * P.dx, contact = full + width, closest = 0.25 * P.dx;
   std::size_t corrected = 0;
   double deepest = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : corrected) reduction(max : deepest)
@@ -19,8 +19,9 @@ WallContactReport enforce_wall_contact(Particles& P, const std::vector<Solid>& s
       const double un = (P.u[i] - b.u) * sd.nx + P.v[i] * sd.ny;
       bool changed = false;
       if (un < 0.0) {
-        P.u[i] -= un * sd.nx;
-        P.v[i] -= un * sd.ny;
+        const double share = (width > 0.0 && sd.d > full) ? (contact - sd.d) / width : 1.0;
+        P.u[i] -= share * un * sd.nx;
+        P.v[i] -= share * un * sd.ny;
         changed = true;
       }
       if (sd.d < closest) {

@@ -4,7 +4,11 @@
 // prescribed and nothing else stops them: a thin jet or a front tip sliding along the bed would
 // otherwise cross it. A fluid particle closer than dx/2 to a solid loses the part of its velocity
 // (relative to the solid's body) that moves it into the solid, and one closer than dx/4 (or
-// inside) is put back at dx/4 along the solid's normal.
+// inside) is put back at dx/4 along the solid's normal. With a ramp r > 0 (in units of dx) the
+// loss starts at dx/2 + r dx and grows linearly to the whole of it at dx/2, so that water running
+// into a wall is slowed over several steps instead of stopped in one (the one-step stop in the
+// Lobovsky corner is what makes sensor 1's largest spikes; README, "Clean pressure"). A limiter,
+// named as such.
 #include <array>
 #include <vector>
 
@@ -26,7 +30,8 @@ struct WallContactReport {
   double max_penetration = 0.0;  // deepest a fluid particle was inside a solid before the correction [m]
 };
 
-WallContactReport enforce_wall_contact(Particles& particles, const std::vector<Solid>& solids, const BodyStates& bodies);
+WallContactReport enforce_wall_contact(Particles& particles, const std::vector<Solid>& solids, const BodyStates& bodies,
+                                       double ramp = 0.0);
 
 // Fluid particles inside a solid (signed distance < 0).
 std::size_t count_wall_crossings(const Particles& particles, const std::vector<Solid>& solids, const BodyStates& bodies);
