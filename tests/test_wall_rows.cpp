@@ -32,11 +32,7 @@ Velocities velocities(const test::FlatTank& t, double fluid_u, double fluid_v, d
   s.u.assign(n, wall_u);
   s.v.assign(n, wall_v);
   for (std::size_t i = 0; i < nf; ++i) { s.u[i] = fluid_u; s.v[i] = fluid_v; }
-  for (std::size_t k = 0; k < t.scene.wall_mirror_x.size(); ++k) {
-    const double mx = t.scene.wall_mirror_x[k], my = t.scene.wall_mirror_y[k], m = std::hypot(mx, my);
-    s.nx.push_back(m > 0.0 ? mx / m : 0.0);
-    s.ny.push_back(m > 0.0 ? my / m : 0.0);
-  }
+  t.scene.wall_normals(s.nx, s.ny);
   return s;
 }
 

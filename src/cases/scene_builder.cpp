@@ -92,6 +92,15 @@ GridBounds Scene::grid() const {
   return {-m, -wall_thickness - 1e-9, length + m, 1.5 * height + m};
 }
 
+void Scene::wall_normals(std::vector<double>& nx, std::vector<double>& ny) const {
+  nx.assign(wall_mirror_x.size(), 0.0);
+  ny.assign(wall_mirror_x.size(), 0.0);
+  for (std::size_t k = 0; k < wall_mirror_x.size(); ++k) {
+    const double mx = wall_mirror_x[k], my = wall_mirror_y[k], m = std::hypot(mx, my);
+    if (m > 0.0) { nx[k] = mx / m; ny[k] = my / m; }
+  }
+}
+
 std::vector<Solid> obstacle_solids(const CaseConfig& c) {
   std::vector<Solid> out;
   for (const ObstacleConfig& o : c.obstacles) {

@@ -32,6 +32,9 @@ struct Scene {
   GridBounds domain() const;
   // Bounds for the neighbour grid (particles above are clamped into the top cells).
   GridBounds grid() const;
+  // Per wall particle, the unit normal into the fluid: the direction of its mirror offset (0 where
+  // the offset is 0).
+  void wall_normals(std::vector<double>& nx, std::vector<double>& ny) const;
 };
 
 // The obstacles of a case as solids (fixed to the tank): [[obstacles]] plus a flume's slope and baffle.

@@ -61,6 +61,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
   resize_for_overwrite(a_.val, nnz);
 
   const double dt = in.dt, alpha = in.alpha;
+  const bool normal_velocity = in.u_star && in.v_star && in.wall_normal_x && in.wall_normal_y;
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
@@ -92,7 +93,6 @@ void PpeSystem::assemble(const PpeInputs& in) {
     } else {
       const double inv_s = 1.0 / wall_weight_sum_[i - nf];
       const double gx = in.gravity_x - P.wall_ax[i - nf], gy = in.gravity_y - P.wall_ay[i - nf];
-      const bool normal_velocity = in.u_star && in.v_star && in.wall_normal_x && in.wall_normal_y;
       const double nx = normal_velocity ? in.wall_normal_x[i - nf] : 0.0, ny = normal_velocity ? in.wall_normal_y[i - nf] : 0.0;
       diag = 1.0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {

@@ -60,6 +60,7 @@ Simulation::Simulation(const CaseConfig& config)
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
+  if (config.wall_normal_velocity) scene_.wall_normals(wall_normal_x_, wall_normal_y_);
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
@@ -143,15 +144,6 @@ StepReport Simulation::step() {
   const double dt = dt_, gy = gravity_y_;
   StepReport report;
   for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_}) a->resize(n);
-  if (config_.wall_normal_velocity && wall_normal_x_.size() != scene_.wall_mirror_x.size()) {
-    const std::size_t walls = scene_.wall_mirror_x.size();
-    wall_normal_x_.assign(walls, 0.0);
-    wall_normal_y_.assign(walls, 0.0);
-    for (std::size_t k = 0; k < walls; ++k) {
-      const double mx = scene_.wall_mirror_x[k], my = scene_.wall_mirror_y[k], m = std::hypot(mx, my);
-      if (m > 0.0) { wall_normal_x_[k] = mx / m; wall_normal_y_[k] = my / m; }
-    }
-  }
   const OperatorContext ctx{P, pairs_};
 
   // 1. Predictor at r_n.
