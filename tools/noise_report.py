@@ -43,7 +43,7 @@ CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
                "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false",
                "--set", "solver.dry_walls=\"off\"", "--set", "solver.surface_blend=0",
-               "--set", "solver.shifting_pressure_coefficient=0"],
+               "--set", "solver.shifting_pressure_coefficient=0", "--set", "solver.wall_contact_ramp=0"],
     "after": [],
 }
 SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}
