@@ -7,7 +7,8 @@ usage: noise_report.py [--out out/noise_report] [--isph build/isph] [--quick] [-
 
 "before" is the solver before the clean-pressure changes (free-surface particles not shifted, A = 2,
 no speed floor, the density error of the source measured against 1 everywhere, dry wall particles
-counted as fluid, no PPE rows blended towards p = 0 under the surface); "after" is the solver's
+counted as fluid, no PPE rows blended towards p = 0 under the surface, no pressure shifting, no
+contact ramp, and for the dam break the default alpha = 0.01); "after" is the solver's
 defaults and the case files, with the --set values. Cases:
 - sloshing Sec. 3.2 at L/dx = 50 to t = 12.516 s (t sqrt(g/L) = 39.2), probes every step, both
   schemes, with the shipped case's settings (alpha = 0.1, SPS) and with the paper's (alpha = 0.01,
@@ -46,6 +47,8 @@ CONFIGS = {
                "--set", "solver.shifting_pressure_coefficient=0", "--set", "solver.wall_contact_ramp=0"],
     "after": [],
 }
+# The Lobovsky case file had no alpha of its own before the clean-pressure changes: the default 0.01.
+DAM_BREAK_BEFORE = ["--set", "solver.alpha=0.01"]
 SCHEMES = {"ISPH": "conventional", "ISPH_CQ": "cq"}
 SLOSHING_SETTINGS = {
     "shipped (alpha 0.1, SPS)": [],
@@ -152,6 +155,8 @@ def main():
             for dx, seed in lob_runs:
                 opts = ["--set", f"resolution.dx={dx}", "--set", "resolution.jitter=1e-9", "--set", f"resolution.jitter_seed={seed}",
                         "--set", "time.output_interval=0", "--set", f"solver.scheme={scheme}"] + cfg_opts
+                if cfg == "before":
+                    opts += DAM_BREAK_BEFORE
                 jobs.append((("lob", cfg, sname, dx, seed), "dam_break_lobovsky_h300", opts, f"lob_{dx}_{scheme}_{cfg}_s{seed}"))
     print(f"noise report: {len(jobs)} runs into {a.out} ({a.jobs} at a time)", flush=True)
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
