@@ -165,7 +165,8 @@ def main():
     lines = ["# Noise report", "",
              f"`tools/noise_report.py{' --quick' if a.quick else ''}`; sloshing to t = {end} s; "
              f"{seeds} seed(s) of a 1e-9 dx perturbation for the dam break. before: free-surface particles "
-             "not shifted, A = 2, no speed floor, density error against 1, dry walls counted (before the clean-pressure changes); "
+             "not shifted, A = 2, no speed floor, density error against 1, dry walls counted, no blended rows, no pressure "
+             "shifting, no contact ramp, and the dam break at alpha = 0.01 (before the clean-pressure changes); "
              "after: the defaults and the case files" + (f", with {', '.join(a.sets)}" if a.sets else "") + ".", ""]
     lines += ["## Sloshing Sec. 3.2, L/dx = 50, left wall", "",
               "| settings | solver | metric | before | after |", "|---|---|---|---|---|"]
