@@ -68,9 +68,10 @@ TEST_P(LobovskyScheme, SensorOneAndVolume) {
   // mean pressure over t sqrt(g/H) in [3, 5], after the stochastic first peak, is the robust level:
   // 0.724 rho g H in the experiment, within 15 %. Volume within 1 %. The noise of sensor 1 over
   // that window, rms(p - p_bar) with p_bar its centred moving average over 0.1 in t sqrt(g/H)
-  // (the clean-pressure issue's hf rms), below 0.1 rho g H: twice the target; the largest
-  // of 5 perturbed runs of the case file was 0.055 in both schemes (medians 0.041 / 0.046), the
-  // unperturbed runs 0.039 / 0.048, against 0.24-0.27 (medians) before the clean-pressure changes.
+  // (the clean-pressure issue's hf rms), below 0.1 rho g H: twice the target; over the
+  // unperturbed run and 7 perturbed ones of the case file the largest was 0.036 / 0.085
+  // (conventional / cq; medians 0.029 / 0.039), the unperturbed runs 0.029 / 0.033, against
+  // 0.24-0.27 (medians of 5 seeds) before the clean-pressure changes.
   const double H = 0.3, g = 9.81;
   isph::CaseConfig c = isph::load_case(ISPH_CASES_DIR "/dam_break_lobovsky_h300.toml",
                                        {"resolution.dx=0.01", std::string("solver.scheme=\"") + GetParam().scheme + "\""});

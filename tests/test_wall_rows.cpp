@@ -36,8 +36,9 @@ Velocities velocities(const test::FlatTank& t, double fluid_u, double fluid_v, d
   return s;
 }
 
-PpeSystem assemble(const test::FlatTank& t, const Velocities* s) {
+PpeSystem assemble(const test::FlatTank& t, const Velocities* s, double share = 1.0) {
   PpeInputs in = test::inputs(t);
+  in.normal_velocity_share = share;
   if (s) {
     in.u_star = s->u.data();
     in.v_star = s->v.data();
@@ -105,4 +106,21 @@ TEST(WallRows, WithTheFluidAndTheWallsAtTheSameVelocityTheTermAddsNothing) {
   const PpeSystem plain = assemble(t, nullptr), with = assemble(t, &at_rest);
   expect_same_matrix(plain, with);
   EXPECT_EQ(plain.rhs(), with.rhs());
+}
+
+// The share (solver.wall_normal_velocity) scales the term and nothing else: with half of it every
+// wall row's right-hand side moves by half as much, to round-off, and the matrix is the same.
+TEST(WallRows, TheShareScalesTheTermAndNothingElse) {
+  test::FlatTank t;
+  test::build(t);
+  const Velocities towards_right = velocities(t, 0.1, 0.0, 0.0, 0.0);
+  const PpeSystem plain = assemble(t, nullptr), full = assemble(t, &towards_right), half = assemble(t, &towards_right, 0.5);
+  expect_same_matrix(plain, half);
+  std::size_t changed = 0;
+  for (std::size_t r = 0; r < plain.rhs().size(); ++r) {
+    const double d_full = full.rhs()[r] - plain.rhs()[r], d_half = half.rhs()[r] - plain.rhs()[r];
+    EXPECT_NEAR(d_half, 0.5 * d_full, 1e-12 * (std::abs(plain.rhs()[r]) + std::abs(d_full))) << "row " << r;
+    if (d_full != 0.0) ++changed;
+  }
+  EXPECT_GT(changed, 40u);
 }

@@ -5,6 +5,8 @@
 # [4, 10) Hz bands: 4/sqrt(2)/50 = 5.66 % and 2/sqrt(2)/50 = 2.83 %, none in [0.5, 1).
 # A right-wall gauge whose error repeats the 3 Hz part and reverses the 6 Hz part correlates
 # +1 and -1 with the left wall's in those bands (--correlate).
+# By symmetry (--symmetry right_wall) the common 3 Hz part is the even part, 5.66 %, and the
+# reversed 6 Hz part the odd part's error, 2.83 %.
 # Also: a run directory without probes.csv and bad band edges each give one message and exit 1.
 set -euo pipefail
 tools=$1
@@ -24,7 +26,7 @@ with open(sys.argv[1], "w") as f:
         f.write(",".join(f"{v:.12g}" for v in row) + "\n")
 PY
 # The 2001st sample closes the 20th second; leave it out so that every wave has whole periods.
-/usr/bin/python3 "$tools/gauge_error_bands.py" "$work/run" --gauge left_wall --t1 19.995 --correlate right_wall > "$work/out.txt"
+/usr/bin/python3 "$tools/gauge_error_bands.py" "$work/run" --gauge left_wall --t1 19.995 --correlate right_wall --symmetry right_wall > "$work/out.txt"
 cat "$work/out.txt"
 check() {  # label expected column
   got=$(awk -v l="$1" -v c="$3" 'index($0, l) == 3 {print $(c)}' "$work/out.txt")
@@ -39,6 +41,9 @@ check '[4, 10)' 2.83 5
 check '[0.5, 1)' 70.71 3   # the analytical wave's rms, 50/sqrt(2) mm
 check '[2, 4)' 1.00 6
 check '[4, 10)' -1.00 6
+grep -q "odd part's error 2.83 %, even part 5.66 %" "$work/out.txt" || { echo "the symmetry split is not 2.83 / 5.66 %"; exit 1; }
+if /usr/bin/python3 "$tools/gauge_error_bands.py" "$work/run" --gauge left_wall --symmetry left_wall 2> "$work/err.txt"; then echo "a gauge that is not its mirror was accepted"; exit 1; fi
+grep -q 'not opposite' "$work/err.txt"
 awk 'index($0, "[0.5, 1)") == 3 { exit !($6 == "-") }' "$work/out.txt" || { echo "a band without error shows a correlation"; exit 1; }
 mkdir -p "$work/empty"
 if /usr/bin/python3 "$tools/gauge_error_bands.py" "$work/empty" 2> "$work/err.txt"; then echo "a run without probes.csv was accepted"; exit 1; fi

@@ -2,7 +2,7 @@
 """Where in frequency a wave gauge's error against its analytical column lies.
 
 usage: gauge_error_bands.py RUN_DIR [--gauge NAME] [--edges-hz 0,0.5,1,2,4,10] [--t0 T] [--t1 T]
-                            [--correlate NAME]
+                            [--correlate NAME] [--symmetry NAME]
 
 For each gauge of RUN_DIR/probes.csv that has an analytical column (or the one named), prints the
 Eq. (23) error, rms(num - ana) / max|ana| over the samples in [t0, t1], and splits it over
@@ -13,6 +13,12 @@ analytical one holds content the linear reference has none of: harmonics of a no
 noise. --correlate NAME adds, per band, the correlation of the two gauges' errors (the gauge's and
 NAME's, band-passed): on the two walls of a sloshing tank a coherent standing wave's harmonics
 give errors of one sign (even harmonics) or opposite signs (odd ones), noise uncorrelated ones.
+--symmetry NAME splits the error by the tank's mirror symmetry, for two gauges whose linear
+solutions are opposite (the two walls of a swaying tank, where the sway drives only the odd,
+antisymmetric modes): the odd part (num - num_NAME) / 2 against the gauge's analytical signal,
+the linear theory's own scope, and the even part (num + num_NAME) / 2, which the linear solution
+has none of (second-order harmonics and set-up, and symmetric noise). Their squares add up to
+the square of the Eq. (23) error when the two are uncorrelated.
 Samples must be evenly spaced (the probes' sample_interval; a last sample at the run's end time,
 off that grid, is left out).
 Run with Debian's interpreter (/usr/bin/python3), which sees python3-numpy.
@@ -51,6 +57,7 @@ def main():
     parser.add_argument("--t0", type=float, default=-np.inf)
     parser.add_argument("--t1", type=float, default=np.inf)
     parser.add_argument("--correlate", metavar="NAME", help="another gauge: the correlation of the two errors per band")
+    parser.add_argument("--symmetry", metavar="NAME", help="the mirror gauge: the error's odd and even parts")
     args = parser.parse_args()
     path = os.path.join(args.run, "probes.csv")
     if not os.path.exists(path):
@@ -72,6 +79,8 @@ def main():
         sys.exit(f"error: {path} has no gauge with an analytical column")
     if args.correlate and args.correlate not in [n for n in names if n + "_analytical" in names]:
         sys.exit(f"error: {path} has no gauge '{args.correlate}' with an analytical column to correlate with")
+    if args.symmetry and args.symmetry not in [n for n in names if n + "_analytical" in names]:
+        sys.exit(f"error: {path} has no gauge '{args.symmetry}' with an analytical column to split the error by")
     t = probes["time"]
     window = (t >= args.t0) & (t <= args.t1)
     # A run's last sample falls at its end time, off the sampling grid when the end is not a
@@ -85,11 +94,20 @@ def main():
         scale = np.max(np.abs(ana))
         if scale == 0.0:
             sys.exit(f"error: the analytical column of gauge {g} is zero in the window: Eq. (23) is undefined")
+        split = None
+        if args.symmetry:
+            mirror, mirror_ana = probes[args.symmetry][window], probes[args.symmetry + "_analytical"][window]
+            if np.max(np.abs(mirror_ana + ana)) > 1e-6 * scale:
+                sys.exit(f"error: the analytical columns of {g} and {args.symmetry} are not opposite: no mirror symmetry to split by")
+            split = (np.sqrt(np.mean(((num - mirror) / 2 - ana) ** 2)), np.sqrt(np.mean(((num + mirror) / 2) ** 2)))
         try:
             rows, total = band_split(t[window], num, ana, edges + [np.inf])
         except ValueError as e:
             sys.exit(f"error: {path}: {e}")
         print(f"{g}: Eq. (23) error {100 * total / scale:.2f} % over t in [{t[window][0]:g}, {t[window][-1]:g}] s")
+        if split:
+            print(f"  by symmetry with {args.symmetry}: odd part's error {100 * split[0] / scale:.2f} %, "
+                  f"even part {100 * split[1] / scale:.2f} % (rms, % of max|analytical|)")
         other = None
         if args.correlate:
             other = probes[args.correlate][window] - probes[args.correlate + "_analytical"][window]

@@ -44,7 +44,8 @@ CONFIGS = {
     "before": ["--set", "solver.free_surface_shifting=false", "--set", "solver.shifting_coefficient=2",
                "--set", "solver.shifting_speed_floor=0", "--set", "solver.surface_density_reference=false",
                "--set", "solver.dry_walls=\"off\"", "--set", "solver.surface_blend=0",
-               "--set", "solver.shifting_pressure_coefficient=0", "--set", "solver.wall_contact_ramp=0"],
+               "--set", "solver.shifting_pressure_coefficient=0", "--set", "solver.wall_contact_ramp=0",
+               "--set", "solver.wall_normal_velocity=0"],
     "after": [],
 }
 # The Lobovsky case file had no alpha of its own before the clean-pressure changes: the default 0.01.
@@ -166,7 +167,7 @@ def main():
              f"`tools/noise_report.py{' --quick' if a.quick else ''}`; sloshing to t = {end} s; "
              f"{seeds} seed(s) of a 1e-9 dx perturbation for the dam break. before: free-surface particles "
              "not shifted, A = 2, no speed floor, density error against 1, dry walls counted, no blended rows, no pressure "
-             "shifting, no contact ramp, and the dam break at alpha = 0.01 (before the clean-pressure changes); "
+             "shifting, no contact ramp, no wall term (wall_normal_velocity 0), and the dam break at alpha = 0.01 (before the clean-pressure changes); "
              "after: the defaults and the case files" + (f", with {', '.join(a.sets)}" if a.sets else "") + ".", ""]
     lines += ["## Sloshing Sec. 3.2, L/dx = 50, left wall", "",
               "| settings | solver | metric | before | after |", "|---|---|---|---|---|"]

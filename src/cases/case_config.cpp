@@ -229,6 +229,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
     r.fail("solver.shifting_speed_floor", r.where(root, "solver.shifting_speed_floor"),
            fmt::format("must lie in [0, 1] (got {})", c.shifting_speed_floor));
   if (c.shifting_coefficient < 0.0) r.fail("solver.shifting_coefficient", r.where(root, "solver.shifting_coefficient"), "must not be negative");
+  if (!(c.wall_normal_velocity >= 0.0 && c.wall_normal_velocity <= 1.0))
+    r.fail("solver.wall_normal_velocity", r.where(root, "solver.wall_normal_velocity"),
+           fmt::format("must lie in [0, 1], the share of the wall term the wall rows carry (got {})", c.wall_normal_velocity));
   if (!(c.wall_contact_ramp >= 0.0 && c.wall_contact_ramp <= 2.0))
     r.fail("solver.wall_contact_ramp", r.where(root, "solver.wall_contact_ramp"),
            fmt::format("must lie in [0, 2] (in units of dx; got {})", c.wall_contact_ramp));

@@ -135,7 +135,10 @@ struct CaseConfig {
   // that p = 0 lies on the surface rather than dx/2 below it (README, "Clean pressure"). With
   // surface_blend, the blended rows tend to that value instead of 0.
   std::string surface_pressure = "zero";
-  bool wall_normal_velocity = false;  // the wall rows also stop the fluid's normal velocity relative to the wall
+  // The share of the projection's wall term that the wall rows carry (PpeInputs::u_star ...;
+  // README, "Clean pressure"): 0, Eq. (20) alone; 1, the pressure step that stops each fluid
+  // neighbour's normal velocity relative to the wall in one step.
+  double wall_normal_velocity = 0.0;
   double wall_contact_ramp = 0.0;  // [dx] the wall contact slows approaching water from dx/2 + this, a limiter
   bool clamp_negative_pressure = true;
   bool shifting = true;

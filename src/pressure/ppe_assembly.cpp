@@ -62,6 +62,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
 
   const double dt = in.dt, alpha = in.alpha;
   const bool normal_velocity = in.u_star && in.v_star && in.wall_normal_x && in.wall_normal_y;
+  const double share = in.normal_velocity_share;
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
@@ -103,7 +104,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
         if (normal_velocity) {
           const double dn = -(rx * nx + ry * ny);
           const double un = (in.u_star[j] - in.u_star[i]) * nx + (in.v_star[j] - in.v_star[i]) * ny;
-          rhs -= rho0 * w * dn * un / dt;
+          rhs -= share * rho0 * w * dn * un / dt;
         }
         const std::uint32_t rj = row_of_[j];
         if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }

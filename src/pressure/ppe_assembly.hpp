@@ -60,6 +60,7 @@ struct PpeInputs {
   const double* v_star = nullptr;
   const double* wall_normal_x = nullptr;
   const double* wall_normal_y = nullptr;
+  double normal_velocity_share = 1.0;  // the share of that step the wall rows carry
 };
 
 class PpeSystem {

@@ -60,7 +60,7 @@ Simulation::Simulation(const CaseConfig& config)
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
-  if (config.wall_normal_velocity) scene_.wall_normals(wall_normal_x_, wall_normal_y_);
+  if (config.wall_normal_velocity > 0.0) scene_.wall_normals(wall_normal_x_, wall_normal_y_);
   place_walls(0.0);
   // Initial state: fluid at rest, free surface detected, hydrostatic pressure as the first guess.
   compute_pairs(true);
@@ -201,7 +201,8 @@ StepReport Simulation::step() {
     timings_.operators += seconds_since(t0);
     const double* laplacian = cq_scheme_ ? cq_.laplacian_coefficients().data() : nullptr;
     PpeInputs in{P, pairs_, laplacian, ops_, div, dt, config_.alpha, 0.0, gy};
-    if (config_.wall_normal_velocity) {
+    if (config_.wall_normal_velocity > 0.0) {
+      in.normal_velocity_share = config_.wall_normal_velocity;
       in.u_star = us_.data();
       in.v_star = vs_.data();
       in.wall_normal_x = wall_normal_x_.data();
