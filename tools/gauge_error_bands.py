@@ -70,16 +70,17 @@ def main():
         sys.exit("error: --edges-hz must be at least two increasing, non-negative frequencies")
     probes = np.genfromtxt(path, delimiter=",", names=True)
     names = probes.dtype.names
-    gauges = [n for n in names if n + "_analytical" in names]
+    with_analytical = [n for n in names if n + "_analytical" in names]
+    gauges = with_analytical
     if args.gauge:
         if args.gauge not in gauges:
             sys.exit(f"error: {path} has no gauge '{args.gauge}' with an analytical column (it has: {', '.join(gauges) or 'none'})")
         gauges = [args.gauge]
     if not gauges:
         sys.exit(f"error: {path} has no gauge with an analytical column")
-    if args.correlate and args.correlate not in [n for n in names if n + "_analytical" in names]:
+    if args.correlate and args.correlate not in with_analytical:
         sys.exit(f"error: {path} has no gauge '{args.correlate}' with an analytical column to correlate with")
-    if args.symmetry and args.symmetry not in [n for n in names if n + "_analytical" in names]:
+    if args.symmetry and args.symmetry not in with_analytical:
         sys.exit(f"error: {path} has no gauge '{args.symmetry}' with an analytical column to split the error by")
     t = probes["time"]
     window = (t >= args.t0) & (t <= args.t1)

@@ -8,7 +8,7 @@ usage: noise_report.py [--out out/noise_report] [--isph build/isph] [--quick] [-
 "before" is the solver before the clean-pressure changes (free-surface particles not shifted, A = 2,
 no speed floor, the density error of the source measured against 1 everywhere, dry wall particles
 counted as fluid, no PPE rows blended towards p = 0 under the surface, no pressure shifting, no
-contact ramp, and for the dam break the default alpha = 0.01); "after" is the solver's
+contact ramp, no wall term, and for the dam break the default alpha = 0.01); "after" is the solver's
 defaults and the case files, with the --set values. Cases:
 - sloshing Sec. 3.2 at L/dx = 50 to t = 12.516 s (t sqrt(g/L) = 39.2), probes every step, both
   schemes, with the shipped case's settings (alpha = 0.1, SPS) and with the paper's (alpha = 0.01,
