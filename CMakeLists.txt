@@ -96,9 +96,13 @@ add_library(isph_learn STATIC
 target_compile_options(isph_learn PRIVATE -Wall -Wextra)
 target_link_libraries(isph_learn PUBLIC isph_core ${TORCH_LIBRARIES})
 
-add_executable(isph src/app/main.cpp)
-target_link_libraries(isph PRIVATE isph_core isph_learn)
-set_target_properties(isph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# isph does not link libtorch: `isph train` runs isph-train, built beside it (src/app/trainer_exec.hpp).
+add_executable(isph src/app/main.cpp src/app/trainer_exec.cpp)
+target_link_libraries(isph PRIVATE isph_core)
+add_executable(isph-train src/app/train_main.cpp)
+target_link_libraries(isph-train PRIVATE isph_learn)
+set_target_properties(isph isph-train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(isph isph-train)
 
 option(ISPH_BUILD_TESTS "Build the tests" ON)
 if(ISPH_BUILD_TESTS)

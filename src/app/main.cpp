@@ -2,23 +2,18 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstring>
+
 #include "app/generate_command.hpp"
 #include "app/model_command.hpp"
 #include "app/run_command.hpp"
-#include "learn/train_command.hpp"
-
-namespace {
-std::string joined(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(i == 0 ? "isph" : argv[i]);
-  return s;
-}
-}  // namespace
+#include "app/trainer_exec.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"isph: incompressible SPH (projection method) for free-surface flows"};
   app.set_version_flag("--version", std::string("isph ") + ISPH_VERSION);
   app.require_subcommand(1);
+  if (argc >= 2 && std::strcmp(argv[1], "train") == 0) return isph::exec_trainer(argc, argv);
 
   isph::RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "Run a case file; writes frames, probes, diagnostics and a summary");
@@ -36,25 +31,9 @@ int main(int argc, char** argv) {
   gen_cmd->add_option("--set", gen.overrides, "Override a spec value: sweep.key=value or sweep.set.section.key=value (repeatable)");
   gen_cmd->add_flag("--quiet", gen.quiet, "No progress output");
 
-  isph::learn::TrainOptions train;
-  CLI::App* train_cmd = app.add_subcommand("train", "Train the GNN pressure model on a generated dataset");
-  train_cmd->add_option("--data", train.data_dir, "Dataset directory (isph generate)")->required();
-  train_cmd->add_option("--out", train.out, "Model file to write (.h5)")->required();
-  train_cmd->add_option("--epochs", train.epochs, "Epochs (default 40)");
-  train_cmd->add_flag("--resume", train.resume, "Continue from MODEL.checkpoint");
-  train_cmd->add_option("--width", train.arch.width, "Node embedding width (default 32)");
-  train_cmd->add_option("--layers", train.arch.layers, "Message-passing layers (default 2)");
-  train_cmd->add_option("--r0", train.arch.r0_over_dx, "Graph radius r0 / dx (default 1.7)");
-  train_cmd->add_flag("--normalised-aggregation", train.arch.normalised_aggregation, "Divide the aggregation by sum_j w_ij (Eq. 15)");
-  std::string target = "pressure";
-  train_cmd->add_option("--target", target, "What the decoder gives: pressure (p - p_s) or increment (its change over the step)")
-      ->check(CLI::IsMember({"pressure", "increment"}));
-  train_cmd->add_option("--lr", train.learning_rate, "Initial learning rate (default 2e-3)");
-  train_cmd->add_option("--lr-step", train.lr_step, "Epochs between learning-rate halvings (default epochs / 4)");
-  train_cmd->add_option("--batch-frames", train.batch_frames, "Frames per optimiser step (default 8)");
-  train_cmd->add_option("--frame-stride", train.frame_stride, "Use every k-th frame (default 1)");
-  train_cmd->add_option("--seed", train.seed, "Random seed (default 0)");
-  train_cmd->add_flag("--quiet", train.quiet, "No progress output");
+  // Run by the trainer executable (app/trainer_exec.hpp), before this parser sees its options.
+  app.add_subcommand("train", "Train the GNN pressure model on a generated dataset (isph train --help for its options)")
+      ->allow_extras();
 
   CLI::App* model_cmd = app.add_subcommand("model", "Inspect or apply a model file");
   model_cmd->require_subcommand(1);
@@ -85,11 +64,6 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return isph::run_command(run);
   if (*gen_cmd) return isph::generate_command(gen);
-  if (*train_cmd) {
-    train.command_line = joined(argc, argv);
-    train.arch.predict_increment = target == "increment";
-    return isph::learn::train_command(train);
-  }
   if (*info_cmd) return isph::model_info_command(info_model);
   if (*predict_cmd) return isph::model_predict_command(predict);
   if (*evaluate_cmd) return isph::model_evaluate_command(evaluate);
