@@ -39,6 +39,8 @@ add_executable(isph_learn_tests test_learn.cpp)
 target_link_libraries(isph_learn_tests PRIVATE isph_learn GTest::gtest_main)
 target_compile_definitions(isph_learn_tests PRIVATE ISPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
 gtest_discover_tests(isph_learn_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# After the discovered tests' own include files: their run times, for the schedule.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 add_test(NAME cli_generate_default_dx COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_default_dx.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
@@ -47,8 +49,8 @@ set_tests_properties(cli_resume PROPERTIES TIMEOUT 600)
 add_test(NAME cli_generalisation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generalisation.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
 set_tests_properties(cli_generalisation PROPERTIES TIMEOUT 600)
 add_test(NAME cli_generate_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_train.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases ${CMAKE_SOURCE_DIR}/tools)
-set_tests_properties(cli_generate_train PROPERTIES TIMEOUT 600)
+set_tests_properties(cli_generate_train PROPERTIES TIMEOUT 600 COST 24)
 add_test(NAME cli_validation_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_validation_report.sh ${CMAKE_SOURCE_DIR}/tools $<TARGET_FILE:isph>)
-# The longest test: started first, beside the others.
+# The longest test: started first, beside the others (the others' costs: test_costs.cmake).
 set_tests_properties(cli_validation_report PROPERTIES TIMEOUT 900 COST 10000)
 add_test(NAME tools_gauge_error_bands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_gauge_error_bands.sh ${CMAKE_SOURCE_DIR}/tools)

@@ -54,13 +54,13 @@ def solvers(k, sweeps=0):
 
 # name, case file, model, end time (s) of the full and the quick run, snapshot time (s).
 CASES = [
-    ("lobovsky_h300", "dam_break_lobovsky_h300", "dam_break_s31", 1.3988, 0.55, 0.5),
-    ("sloshing_s32", "sloshing_zhang_s32", "sloshing_s32", 12.516, 1.0, 8.0),
-    ("solitary_s33", "solitary_wave_zhang_s33", "solitary_wave_s33", 4.998, 1.0, 3.2),
-    ("semicircle", "dam_break_semicircle", "dam_break_s31", 0.8, 0.3, 0.6),
-    ("sloshing_baffle", "sloshing_baffle", "sloshing_s32", 12.516, 1.0, 4.8),
-    ("solitary_slope", "solitary_wave_slope", "solitary_wave_s33", 5.5, 1.0, 5.2),
-    ("solitary_baffle", "solitary_wave_baffle", "solitary_wave_s33", 3.9, 1.0, 3.2),
+    ("lobovsky_h300", "dam_break_lobovsky_h300", "dam_break_s31", 1.3988, 0.4, 0.5),
+    ("sloshing_s32", "sloshing_zhang_s32", "sloshing_s32", 12.516, 0.5, 8.0),
+    ("solitary_s33", "solitary_wave_zhang_s33", "solitary_wave_s33", 4.998, 0.5, 3.2),
+    ("semicircle", "dam_break_semicircle", "dam_break_s31", 0.8, 0.25, 0.6),
+    ("sloshing_baffle", "sloshing_baffle", "sloshing_s32", 12.516, 0.5, 4.8),
+    ("solitary_slope", "solitary_wave_slope", "solitary_wave_s33", 5.5, 0.5, 5.2),
+    ("solitary_baffle", "solitary_wave_baffle", "solitary_wave_s33", 3.9, 0.5, 3.2),
 ]
 
 
