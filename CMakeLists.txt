@@ -48,6 +48,7 @@ add_library(isph_core STATIC
   src/pressure/ppe_assembly.cpp
   src/pressure/amg_preconditioner.cpp
   src/pressure/ppe_solver.cpp
+  src/pressure/coarse_correction.cpp
   src/pressure/gnn/gnn_model.cpp
   src/pressure/gnn/gnn_graph.cpp
   src/pressure/gnn/gnn_inference.cpp

@@ -2,9 +2,9 @@
 # The main job: builds, runs the Lobovsky H = 300 mm dam break to t sqrt(g/H) = 8 three times at the
 # shipped dam-break model's spacing (dx = 0.01 m, H/dx = 30) -- with the PPE (ISPH_CQ), with the
 # hybrid ISPH_GNN (the model's prediction, eight PPE-solver iterations after it, guarded) and with
-# the network without solver iterations, its prediction smoothed by four Jacobi sweeps (right in
-# the mean, but with a field-wide pressure oscillation after t sqrt(g/H) = 4.5: README,
-# "Relaxation sweeps") -- and plots
+# the network without Krylov iterations, its prediction smoothed by two Jacobi sweeps, a coarse-grid
+# correction on cells of 8 dx and two more sweeps (README, "Coarse-grid correction": without the
+# correction a field-wide pressure oscillation sets in after t sqrt(g/H) = 4.5) -- and plots
 # sensor-1 pressure of all three against the experiment: out/dam_break_lobovsky_h300/sensor1.png.
 # Extra arguments go to every run.
 set -uo pipefail
@@ -19,11 +19,12 @@ echo "== ISPH_CQ (PPE)"
 ./build/isph run "$case" --out "$out/ppe" "${common[@]}" --set solver.pressure=ppe "$@" || rc=$?
 echo "== ISPH_GNN (hybrid: $model, corrected by 8 PPE-solver iterations, guarded by the PPE residual)"
 ./build/isph run "$case" --out "$out/hybrid" "${common[@]}" --set solver.pressure=hybrid "$@" || rc=$?
-echo "== ISPH_GNN (gnn: $model, no PPE-solver iterations, four Jacobi sweeps after each prediction)"
-./build/isph run "$case" --out "$out/gnn_relaxed" "${common[@]}" --set solver.pressure=gnn --set solver.relaxation_sweeps=4 "$@" || rc=$?
+echo "== ISPH_GNN (gnn: $model, no Krylov iterations; 2 Jacobi sweeps, a coarse-grid correction and 2 sweeps after each prediction)"
+./build/isph run "$case" --out "$out/gnn_relaxed" "${common[@]}" --set solver.pressure=gnn --set solver.relaxation_sweeps=4 \
+  --set solver.coarse_correction=8 "$@" || rc=$?
 if [ -f "$out/ppe/probes.csv" ] && [ -f "$out/hybrid/probes.csv" ] && [ -f "$out/gnn_relaxed/probes.csv" ]; then
   /usr/bin/python3 tools/plot_lobovsky.py --reference ../shared/reference --out "$out/sensor1.png" \
-    "$out/ppe=ISPH_CQ (PPE)" "$out/hybrid=ISPH_GNN (hybrid)" "$out/gnn_relaxed=ISPH_GNN (network + 4 Jacobi sweeps)" || rc=${rc:-1}
+    "$out/ppe=ISPH_CQ (PPE)" "$out/hybrid=ISPH_GNN (hybrid)" "$out/gnn_relaxed=ISPH_GNN (network + sweeps and a coarse correction)" || rc=${rc:-1}
   /usr/bin/python3 - "$out" <<'PY' || rc=1
 import json, sys
 for name in ("ppe", "hybrid", "gnn_relaxed"):

@@ -10,6 +10,7 @@ add_executable(isph_unit_tests
   test_analytical.cpp
   test_gnn_inference.cpp
   test_linear_solvers.cpp
+  test_coarse_correction.cpp
   test_wall_wetness.cpp
   test_surface_blend.cpp
   test_ppe_assembly.cpp

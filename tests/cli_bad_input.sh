@@ -48,6 +48,8 @@ expect truncated_without_iterations "needs solver.correction_iterations (0 reuse
 expect negative_correction "solver.correction_iterations: must not be negative" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=-1
 expect correction_with_ppe "applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.correction_iterations=4
 expect negative_sweeps "solver.relaxation_sweeps: must not be negative" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=0 --set solver.relaxation_sweeps=-1
+expect coarse_cell_too_small "solver.coarse_correction: must be 0 (none) or a cell size of at least 2" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=0 --set solver.coarse_correction=1
+expect coarse_with_ppe "solver.coarse_correction.*applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.coarse_correction=8
 expect sweeps_with_ppe "solver.relaxation_sweeps.*applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.relaxation_sweeps=2
 slosh="$cases/sloshing_zhang_s32.toml"; wave="$cases/solitary_wave_zhang_s33.toml"; semi="$cases/dam_break_semicircle.toml"
 expect zero_omega "motion.omega_ratio: must be positive" "$slosh" --set motion.omega_ratio=0

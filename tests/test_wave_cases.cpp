@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "analysis/sloshing_linear.hpp"
@@ -32,7 +33,8 @@ struct SloshingResult {
 };
 
 // seed > 0: every fluid particle's initial position perturbed by up to 1e-9 dx (that seed).
-SloshingResult run_sloshing(double dx, const char* scheme = "conventional", int seed = 0) {
+SloshingResult run_sloshing(double dx, const char* scheme = "conventional", int seed = 0,
+                            const std::vector<std::string>& extra = {}) {
   const std::string text = isph::test::sloshing_s32_tank_toml() + R"([fluid]
 turbulence = "sps"
 [solver]
@@ -44,10 +46,11 @@ name = "left_wall"
 kind = "wave_gauge"
 x = 0.0
 )";
-  const CaseConfig c = parse_case(text, "sloshing.toml",
-                                  {"resolution.dx=" + std::to_string(dx), std::string("solver.scheme=\"") + scheme + "\"",
-                                   std::string("resolution.jitter=") + (seed > 0 ? "1e-9" : "0"),
-                                   "resolution.jitter_seed=" + std::to_string(seed)});
+  std::vector<std::string> overrides = {"resolution.dx=" + std::to_string(dx), std::string("solver.scheme=\"") + scheme + "\"",
+                                        std::string("resolution.jitter=") + (seed > 0 ? "1e-9" : "0"),
+                                        "resolution.jitter_seed=" + std::to_string(seed)};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  const CaseConfig c = parse_case(text, "sloshing.toml", overrides);
   Simulation sim(c);
   const ReferenceSolution ref(c);
   const double initial = compute_diagnostics(sim, StepReport{}).volume;
@@ -122,6 +125,30 @@ TEST(Sloshing, CqSchemeFollowsTheLinearSolution) {
   EXPECT_LT(cq.error, 0.15);
   EXPECT_LT(cq.volume_error, 0.005);
   EXPECT_EQ(cq.crossings, 0u);
+}
+
+TEST(Sloshing, PreviousPressureWithACoarseCorrectionFollowsTheLinearSolution) {
+  // No solve: the previous step's pressure, two Jacobi sweeps, a Galerkin coarse-grid correction
+  // on cells of 8 dx and two more sweeps (ppe_truncated, K = 0), at L/dx = 25 in the cq scheme.
+  // The sloshing's pressure moves with the tank, field-wide, so that reusing it with the sweeps
+  // alone lags the flow (the sweeps leave smooth errors as they are); the coarse correction
+  // carries that part. Held to 1.5 times the solved cq run's error (the network-alone issue's
+  // ratio), and the sweeps alone must do worse than that, or the test does not show the
+  // correction's work.
+  const std::vector<std::string> reuse = {"solver.pressure=\"ppe_truncated\"", "solver.correction_iterations=0",
+                                          "solver.relaxation_sweeps=4"};
+  std::vector<std::string> corrected = reuse;
+  corrected.push_back("solver.coarse_correction=8");
+  const SloshingResult solved = run_sloshing(0.04, "cq");
+  const SloshingResult sweeps = run_sloshing(0.04, "cq", 0, reuse);
+  const SloshingResult coarse = run_sloshing(0.04, "cq", 0, corrected);
+  std::printf("sloshing, cq, L/dx = 25, Eq. (23) error at the left wall: solved %.3f; previous pressure + 4 sweeps %.3f; "
+              "+ coarse correction %.3f (volume error %.4f %%)\n",
+              solved.error, sweeps.error, coarse.error, 100 * coarse.volume_error);
+  EXPECT_LT(coarse.error, 1.5 * solved.error);
+  EXPECT_GT(sweeps.error, 1.5 * solved.error);
+  EXPECT_LT(coarse.volume_error, 0.005);
+  EXPECT_EQ(coarse.crossings, 0u);
 }
 
 TEST(SolitaryWave, CrestKeepsItsHeightAndCelerityOverTenDepths) {

@@ -4,7 +4,8 @@ a report folder: report.md (every error the paper quotes, ours beside the paper'
 and the runs themselves.
 
 usage: validation_report.py [--out DIR] [--isph build/isph] [--quick] [--only NAME,...] [--threads N]
-                            [--correction-iterations K] [--relaxation-sweeps N] [--convergence]
+                            [--correction-iterations K] [--relaxation-sweeps N] [--coarse-correction C]
+                            [--convergence]
 
 Each case runs at the particle spacing of its family's shipped model (models/*.h5), since a model
 is used at the dx it was trained at; ISPH and ISPH_CQ run at the same dx, so that the solvers are
@@ -13,7 +14,8 @@ correction iterations of the PPE solver after each prediction (default 8; 0 is t
 uncorrected network). TRUNCATED_PPE is the baseline the network has to beat: the same K
 iterations from the previous step's pressure instead of the prediction (pressure = "ppe_truncated";
 with K = 0 the previous step's pressure itself). --relaxation-sweeps N adds N Jacobi sweeps on the
-PPE before the K iterations to both (`solver.relaxation_sweeps`, default 0).
+PPE before the K iterations to both (`solver.relaxation_sweeps`, default 0), and --coarse-correction C
+a coarse-grid correction on cells of C dx between the sweeps' two halves (`solver.coarse_correction`).
 --convergence adds the convergence studies of Figs. 10 and 14 (report_convergence.py).
 --quick runs every case for a fraction of its duration (the CI version): the numbers are then
 not the paper's and the report says so. Runs already complete in DIR are reused while the program,
@@ -36,8 +38,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 G = 9.81
 
-def solvers(k, sweeps=0):
-    """Each solver's options, for k correction iterations after `sweeps` Jacobi sweeps."""
+def solvers(k, sweeps=0, coarse=0.0):
+    """Each solver's options, for k correction iterations after `sweeps` Jacobi sweeps (and a
+    coarse-grid correction of cells of `coarse` dx between their halves, where coarse > 0)."""
     s = {
         "ISPH": ["--set", "solver.scheme=conventional", "--set", "solver.pressure=ppe"],
         "ISPH_CQ": ["--set", "solver.scheme=cq", "--set", "solver.pressure=ppe"],
@@ -50,6 +53,9 @@ def solvers(k, sweeps=0):
     if sweeps > 0:
         for name in ("ISPH_GNN", "TRUNCATED_PPE"):
             s[name] += ["--set", f"solver.relaxation_sweeps={sweeps}"]
+    if coarse > 0:
+        for name in ("ISPH_GNN", "TRUNCATED_PPE"):
+            s[name] += ["--set", f"solver.coarse_correction={coarse}"]
     return s
 
 # name, case file, model, end time (s) of the full and the quick run, snapshot time (s).
@@ -310,6 +316,8 @@ def main():
                     help="PPE-solver iterations after each prediction (0: the paper's uncorrected network)")
     ap.add_argument("--relaxation-sweeps", type=int, default=0,
                     help="Jacobi sweeps on the PPE after each prediction, before the K iterations (both GNN and truncated)")
+    ap.add_argument("--coarse-correction", type=float, default=0.0,
+                    help="a coarse-grid correction of cells of this many dx between the sweeps' halves (both GNN and truncated)")
     ap.add_argument("--convergence", action="store_true",
                     help="also the sloshing and solitary-wave errors against dx (Figs. 10, 14)")
     a = ap.parse_args()
@@ -317,7 +325,9 @@ def main():
         sys.exit("error: --correction-iterations must not be negative")
     if a.relaxation_sweeps < 0:
         sys.exit("error: --relaxation-sweeps must not be negative")
-    solver_options = solvers(a.correction_iterations, a.relaxation_sweeps)
+    if a.coarse_correction != 0 and a.coarse_correction < 2:
+        sys.exit("error: --coarse-correction must be 0 or at least 2 (cells of that many dx)")
+    solver_options = solvers(a.correction_iterations, a.relaxation_sweeps, a.coarse_correction)
     names = list(solver_options)
     if not os.access(a.isph, os.X_OK):
         sys.exit(f"error: {a.isph}: no such program (build first: scripts/build.sh)")
@@ -380,7 +390,9 @@ def main():
                    " TRUNCATED_PPE: the previous step's pressure reused, without the network (`pressure = "
                    "\"ppe_truncated\"`, no iterations), from the same `gnn_start`.")
                 + (f" Both with {a.relaxation_sweeps} Jacobi sweeps on the PPE before the iterations "
-                   "(`solver.relaxation_sweeps`)." if a.relaxation_sweeps > 0 else "") + "\n\n")
+                   "(`solver.relaxation_sweeps`)." if a.relaxation_sweeps > 0 else "")
+                + (f" Both with a coarse-grid correction on cells of {a.coarse_correction:g} dx between the sweeps' halves "
+                   "(`solver.coarse_correction`)." if a.coarse_correction > 0 else "") + "\n\n")
         f.write("## Errors (ours, and the paper's where it quotes one)\n\n")
         paper_names = ["ISPH", "ISPH_CQ", "ISPH_GNN"]
         f.write("| case | metric | " + " | ".join(names) + " | " + " | ".join("paper " + s for s in paper_names)

@@ -285,6 +285,7 @@ class Run {
       j["gnn_start"] = config_.gnn_start_time();
       j["correction_iterations"] = config_.correction_iterations_used();
       j["relaxation_sweeps"] = config_.relaxation_sweeps;
+      j["coarse_correction"] = config_.coarse_correction;
     }
     if (config_.pressure == PressureMode::hybrid) j["guard_residual"] = config_.guard_residual;
     j["gnn_steps"] = stats_.gnn_steps;

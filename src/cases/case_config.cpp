@@ -122,6 +122,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.guard_residual", c.guard_residual);
   get(r, root, "solver.correction_iterations", c.correction_iterations);
   get(r, root, "solver.relaxation_sweeps", c.relaxation_sweeps);
+  get(r, root, "solver.coarse_correction", c.coarse_correction);
   get(r, root, "solver.linear_solver", c.linear_solver);
   get(r, root, "solver.amg_setup_interval", c.amg_setup_interval);
   get(r, root, "solver.tolerance", c.tolerance);
@@ -208,6 +209,11 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
     r.fail("solver.relaxation_sweeps", r.where(root, "solver.relaxation_sweeps"), "must not be negative");
   else if (c.relaxation_sweeps > 0 && !corrects)
     wrong_mode("solver.relaxation_sweeps");
+  if (!(c.coarse_correction == 0.0 || c.coarse_correction >= 2.0))
+    r.fail("solver.coarse_correction", r.where(root, "solver.coarse_correction"),
+           "must be 0 (none) or a cell size of at least 2 (in units of dx)");
+  else if (c.coarse_correction > 0.0 && !corrects)
+    wrong_mode("solver.coarse_correction");
   try {
     parse_linear_solver(c.linear_solver);
   } catch (const std::invalid_argument&) {

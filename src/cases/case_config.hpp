@@ -108,6 +108,11 @@ struct CaseConfig {
   // for the particle-scale part of the pressure, which local inputs do not predict (README,
   // ISPH_GNN). 0: none.
   int relaxation_sweeps = 0;
+  // gnn, hybrid, ppe_truncated: a Galerkin coarse-grid correction of the prediction (or the reused
+  // pressure) on the bilinear hats of a grid of this cell size in units of dx
+  // (pressure/coarse_correction.hpp), between the first half of the relaxation sweeps and the
+  // second: the field-wide part of the error, which sweeps and local inputs leave. 0: none.
+  double coarse_correction = 0.0;
   std::string linear_solver = "bicgstab_ilu0";  // or "bicgstab_jacobi", "amg"
   int amg_setup_interval = 10;  // amg: PPE solves between two builds of the multigrid hierarchy
   double tolerance = 1e-6;

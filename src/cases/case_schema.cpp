@@ -111,6 +111,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "guard_residual", Type::number, kAll, 0},
       {"solver", "correction_iterations", Type::integer, kAll, 0},
       {"solver", "relaxation_sweeps", Type::integer, kAll, 0},
+      {"solver", "coarse_correction", Type::number, kAll, 0},
       {"solver", "linear_solver", Type::string, kAll, 0},
       {"solver", "amg_setup_interval", Type::integer, kAll, 0},
       {"solver", "tolerance", Type::number, kAll, 0},

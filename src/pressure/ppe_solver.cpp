@@ -114,8 +114,7 @@ void PpeSolver::complete_from_fluid(Particles& particles) {
   complete_and_scatter(particles);
 }
 
-void PpeSolver::relax(Particles& particles, int sweeps) {
-  gather(particles);
+void PpeSolver::sweep(int sweeps) {
   const CsrMatrix& a = system_.matrix();
   const std::vector<double>& b = system_.rhs();
   const std::size_t rows = a.rows;
@@ -125,7 +124,32 @@ void PpeSolver::relax(Particles& particles, int sweeps) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < rows; ++i) x_[i] += (b[i] - r_[i]) / a.val[a.diag[i]];
   }
+}
+
+void PpeSolver::relax(Particles& particles, int sweeps) {
+  gather(particles);
+  sweep(sweeps);
   complete_and_scatter(particles);
+}
+
+bool PpeSolver::relax(Particles& particles, int sweeps, double cell) {
+  gather(particles);
+  sweep(sweeps / 2);
+  const std::size_t rows = system_.unknowns();
+  row_x_.resize(rows);
+  row_y_.resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) {
+    row_x_[r] = particles.x[system_.particle_of(r)];
+    row_y_[r] = particles.y[system_.particle_of(r)];
+  }
+  // The wall rows (Eq. 20) extrapolate the fluid's pressure: the correction extrapolates too.
+  wall_row_.resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) wall_row_[r] = system_.particle_of(r) >= particles.n_fluid;
+  const bool applied = coarse_.apply(system_.matrix(), system_.rhs().data(), row_x_.data(), row_y_.data(), cell, x_.data(),
+                                     wall_row_.data());
+  sweep(sweeps - sweeps / 2);
+  complete_and_scatter(particles);
+  return applied;
 }
 
 double PpeSolver::relative_residual(const Particles& particles) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "pressure/coarse_correction.hpp"
 #include "pressure/krylov.hpp"
 #include "pressure/ppe_assembly.hpp"
 
@@ -57,6 +58,9 @@ class PpeSolver {
   // from the pressure now in `particles`, then completed as by complete_from_fluid. A smoother:
   // it damps the particle-scale part of the error and leaves the smooth part nearly as it was.
   void relax(Particles& particles, int sweeps);
+  // The same with a coarse-grid correction (coarse_correction.hpp, cells of `cell` m) between
+  // the first sweeps / 2 sweeps and the rest. Returns whether the correction was applied.
+  bool relax(Particles& particles, int sweeps, double cell);
   // ||b - A x|| / ||b|| of the pressure now in `particles`, the solver's own residual measure
   // (one sparse product). 0 where b = 0.
   double relative_residual(const Particles& particles);
@@ -85,7 +89,10 @@ class PpeSolver {
   std::unique_ptr<Preconditioner> preconditioner_;
   AmgPreconditioner* amg_ = nullptr;  // preconditioner_ when it is the AMG one
   Workspace* workspace_;
-  std::vector<double> x_, r_;
+  std::vector<double> x_, r_, row_x_, row_y_;
+  std::vector<std::uint8_t> wall_row_;
+  CoarseCorrection coarse_;
+  void sweep(int sweeps);  // Jacobi sweeps on x_
 };
 
 }  // namespace isph

@@ -317,7 +317,11 @@ void Simulation::solve_pressure(StepReport& report) {
     timings_.gnn += seconds_since(t0);
     // Jacobi sweeps smooth the particle-scale part of the prediction's (or the reused pressure's)
     // error, the part that local inputs do not predict (README, ISPH_GNN).
-    if (config_.relaxation_sweeps > 0) {
+    if (config_.coarse_correction > 0.0) {
+      t0 = clock_type::now();
+      ppe_.relax(P, config_.relaxation_sweeps, config_.coarse_correction * config_.dx);
+      timings_.solve += seconds_since(t0);
+    } else if (config_.relaxation_sweeps > 0) {
       t0 = clock_type::now();
       ppe_.relax(P, config_.relaxation_sweeps);
       timings_.solve += seconds_since(t0);
@@ -328,7 +332,7 @@ void Simulation::solve_pressure(StepReport& report) {
     if (const int k = config_.correction_iterations_used(); k > 0 && config_.pressure != PressureMode::gnn_warmstart) {
       take(ppe_.solve_assembled(P, k));
       report.ppe_converged = true;
-    } else if (!gnn_ && config_.relaxation_sweeps == 0) {
+    } else if (!gnn_ && config_.relaxation_sweeps == 0 && config_.coarse_correction == 0.0) {
       // ppe_truncated with K = 0: the previous step's fluid pressure, with this step's
       // free-surface and wall rows, is the pressure.
       ppe_.complete_from_fluid(P);

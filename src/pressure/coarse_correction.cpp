@@ -1,0 +1,165 @@
+#include "pressure/coarse_correction.hpp"
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace isph {
+
+bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* xs, const double* ys, double cell,
+                             double* x, const std::uint8_t* slave) {
+  const std::size_t rows = a.rows;
+  nodes_ = 0;
+  if (rows == 0 || !(cell > 0.0)) return false;
+  const auto is_slave = [&](std::size_t i) { return slave != nullptr && slave[i] != 0; };
+  double x0 = xs[0], y0 = ys[0], x1 = xs[0], y1 = ys[0];
+  for (std::size_t i = 1; i < rows; ++i) {
+    x0 = std::min(x0, xs[i]), x1 = std::max(x1, xs[i]);
+    y0 = std::min(y0, ys[i]), y1 = std::max(y1, ys[i]);
+  }
+  const long nx = static_cast<long>((x1 - x0) / cell) + 2, ny = static_cast<long>((y1 - y0) / cell) + 2;
+  // Each row's cell and the four hats of its cell's corners (bilinear values).
+  cell_.resize(2 * rows);
+  weight_.resize(4 * rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double u = (xs[i] - x0) / cell, v = (ys[i] - y0) / cell;
+    const long ix = std::min(static_cast<long>(u), nx - 2), iy = std::min(static_cast<long>(v), ny - 2);
+    const double fu = u - static_cast<double>(ix), fv = v - static_cast<double>(iy);
+    cell_[2 * i] = static_cast<std::int32_t>(ix);
+    cell_[2 * i + 1] = static_cast<std::int32_t>(iy);
+    weight_[4 * i] = (1 - fu) * (1 - fv);
+    weight_[4 * i + 1] = fu * (1 - fv);
+    weight_[4 * i + 2] = (1 - fu) * fv;
+    weight_[4 * i + 3] = fu * fv;
+  }
+  // d: the largest cell distance of a matrix entry's two rows; m: the same over the slave rows'
+  // entries. A slave row's correction is its row's extrapolation of the correction of the rows
+  // it reads, x_i = -sum_j a_ij x_j / a_ii: weights on the nodes of a block of side 2 m + 2 about
+  // its cell.
+  long d = 0, m = 0;
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
+      const std::uint32_t j = a.col[e];
+      const long dist = std::max(std::labs(cell_[2 * j] - cell_[2 * i]), std::labs(cell_[2 * j + 1] - cell_[2 * i + 1]));
+      d = std::max(d, dist);
+      if (is_slave(i)) m = std::max(m, dist);
+    }
+  const long side = 2 * m + 2;
+  const std::size_t block = static_cast<std::size_t>(side * side);
+  slave_weight_.assign(slave ? rows * block : 0, 0.0);
+  if (slave)
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (!is_slave(i)) continue;
+      double* w = &slave_weight_[i * block];
+      const double diag = a.val[a.diag[i]];
+      for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
+        const std::uint32_t j = a.col[e];
+        if (e == a.diag[i] || is_slave(j)) continue;  // slaves extrapolate from the other rows only
+        const double f = -a.val[e] / diag;
+        const long ox = cell_[2 * j] - cell_[2 * i] + m, oy = cell_[2 * j + 1] - cell_[2 * i + 1] + m;
+        double* at = w + oy * side + ox;
+        at[0] += f * weight_[4 * j];
+        at[1] += f * weight_[4 * j + 1];
+        at[side] += f * weight_[4 * j + 2];
+        at[side + 1] += f * weight_[4 * j + 3];
+      }
+    }
+  // The coarse matrix couples a node to the nodes within `reach` cells.
+  const long reach = d + (slave ? m : 0) + 1, width = 2 * reach + 1;
+  const std::size_t grid = static_cast<std::size_t>(nx * ny);
+  if (grid * static_cast<std::size_t>(width * width) > max_stencil_entries) return false;
+  // Nodes whose hats hold too little weight of the independent rows are left out.
+  node_weight_.assign(grid, 0.0);
+  for (std::size_t i = 0; i < rows; ++i)
+    if (!is_slave(i))
+      for (int c = 0; c < 4; ++c) node_weight_[(cell_[2 * i + 1] + c / 2) * nx + cell_[2 * i] + c % 2] += weight_[4 * i + c];
+  compressed_.assign(grid, -1);
+  for (std::size_t k = 0; k < grid; ++k)
+    if (node_weight_[k] >= min_weight) compressed_[k] = static_cast<std::int32_t>(nodes_++);
+  if (nodes_ == 0) return false;
+  // Residual; its restriction P^T r and the Galerkin matrix P^T A P over the independent rows'
+  // equations (a slave row's equation holds for any correction of this form), by node and offset.
+  residual_.resize(rows);
+  a.multiply(x, residual_.data());
+  restricted_.assign(grid, 0.0);
+  stencil_.assign(grid * static_cast<std::size_t>(width * width), 0.0);
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (is_slave(i)) continue;
+    const double r = b[i] - residual_[i];
+    const long cx = cell_[2 * i], cy = cell_[2 * i + 1];
+    double* row[4];
+    for (int c = 0; c < 4; ++c) {
+      const long k = (cy + c / 2) * nx + cx + c % 2;
+      restricted_[k] += weight_[4 * i + c] * r;
+      row[c] = &stencil_[static_cast<std::size_t>(k * width * width)];
+    }
+    for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
+      const std::uint32_t j = a.col[e];
+      // Offset of the node (cell of j + corner) from the node (cell of i + corner c), plus reach.
+      const long ox = cell_[2 * j] - cx + reach, oy = cell_[2 * j + 1] - cy + reach;
+      if (!is_slave(j)) {
+        for (int c = 0; c < 4; ++c) {
+          const double v = weight_[4 * i + c] * a.val[e];
+          double* at = row[c] + (oy - c / 2) * width + (ox - c % 2);
+          at[0] += v * weight_[4 * j];
+          at[1] += v * weight_[4 * j + 1];
+          at[width] += v * weight_[4 * j + 2];
+          at[width + 1] += v * weight_[4 * j + 3];
+        }
+      } else {
+        const double* w = &slave_weight_[j * block];
+        for (int c = 0; c < 4; ++c) {
+          const double v = weight_[4 * i + c] * a.val[e];
+          double* at = row[c] + (oy - m - c / 2) * width + (ox - m - c % 2);
+          for (long by = 0; by < side; ++by)
+            for (long bx = 0; bx < side; ++bx) at[by * width + bx] += v * w[by * side + bx];
+        }
+      }
+    }
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(nodes_ * static_cast<std::size_t>(width * width));
+  Eigen::VectorXd rc(static_cast<Eigen::Index>(nodes_));
+  for (std::size_t k = 0; k < grid; ++k) {
+    const std::int32_t ck = compressed_[k];
+    if (ck < 0) continue;
+    rc[ck] = restricted_[k];
+    const long kx = static_cast<long>(k) % nx, ky = static_cast<long>(k) / nx;
+    for (long oy = -reach; oy <= reach; ++oy)
+      for (long ox = -reach; ox <= reach; ++ox) {
+        const long lx = kx + ox, ly = ky + oy;
+        if (lx < 0 || lx >= nx || ly < 0 || ly >= ny) continue;
+        const std::int32_t cl = compressed_[ly * nx + lx];
+        const double v = stencil_[k * static_cast<std::size_t>(width * width) + static_cast<std::size_t>((oy + reach) * width + ox + reach)];
+        if (cl >= 0 && v != 0.0) entries.emplace_back(ck, cl, v);
+      }
+  }
+  Eigen::SparseMatrix<double> ac(static_cast<Eigen::Index>(nodes_), static_cast<Eigen::Index>(nodes_));
+  ac.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(ac);
+  if (lu.info() != Eigen::Success) return false;
+  const Eigen::VectorXd e = lu.solve(rc);
+  if (lu.info() != Eigen::Success || !e.allFinite()) return false;
+  const auto coarse = [&](long gx, long gy) {
+    if (gx < 0 || gx >= nx || gy < 0 || gy >= ny) return 0.0;
+    const std::int32_t k = compressed_[gy * nx + gx];
+    return k < 0 ? 0.0 : e[k];
+  };
+  for (std::size_t i = 0; i < rows; ++i) {
+    const long cx = cell_[2 * i], cy = cell_[2 * i + 1];
+    if (!is_slave(i)) {
+      for (int c = 0; c < 4; ++c) x[i] += weight_[4 * i + c] * coarse(cx + c % 2, cy + c / 2);
+    } else {
+      const double* w = &slave_weight_[i * block];
+      for (long by = 0; by < side; ++by)
+        for (long bx = 0; bx < side; ++bx)
+          if (w[by * side + bx] != 0.0) x[i] += w[by * side + bx] * coarse(cx - m + bx, cy - m + by);
+    }
+  }
+  return true;
+}
+
+}  // namespace isph
