@@ -14,12 +14,16 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   nodes_ = 0;
   if (rows == 0 || !(cell > 0.0)) return false;
   const auto is_slave = [&](std::size_t i) { return slave != nullptr && slave[i] != 0; };
+  long nx = 0;  // grid nodes a row, set below
+  // Grid node of corner c (0-3: x then y) of row i's cell.
+  const auto corner = [&](std::size_t i, int c) { return (cell_[2 * i + 1] + c / 2) * nx + cell_[2 * i] + c % 2; };
   double x0 = xs[0], y0 = ys[0], x1 = xs[0], y1 = ys[0];
   for (std::size_t i = 1; i < rows; ++i) {
     x0 = std::min(x0, xs[i]), x1 = std::max(x1, xs[i]);
     y0 = std::min(y0, ys[i]), y1 = std::max(y1, ys[i]);
   }
-  const long nx = static_cast<long>((x1 - x0) / cell) + 2, ny = static_cast<long>((y1 - y0) / cell) + 2;
+  nx = static_cast<long>((x1 - x0) / cell) + 2;
+  const long ny = static_cast<long>((y1 - y0) / cell) + 2;
   // Each row's cell and the four hats of its cell's corners (bilinear values).
   cell_.resize(2 * rows);
   weight_.resize(4 * rows);
@@ -74,7 +78,7 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   node_weight_.assign(grid, 0.0);
   for (std::size_t i = 0; i < rows; ++i)
     if (!is_slave(i))
-      for (int c = 0; c < 4; ++c) node_weight_[(cell_[2 * i + 1] + c / 2) * nx + cell_[2 * i] + c % 2] += weight_[4 * i + c];
+      for (int c = 0; c < 4; ++c) node_weight_[corner(i, c)] += weight_[4 * i + c];
   compressed_.assign(grid, -1);
   for (std::size_t k = 0; k < grid; ++k)
     if (node_weight_[k] >= min_weight) compressed_[k] = static_cast<std::int32_t>(nodes_++);
@@ -91,7 +95,7 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
     const long cx = cell_[2 * i], cy = cell_[2 * i + 1];
     double* row[4];
     for (int c = 0; c < 4; ++c) {
-      const long k = (cy + c / 2) * nx + cx + c % 2;
+      const long k = corner(i, c);
       restricted_[k] += weight_[4 * i + c] * r;
       row[c] = &stencil_[static_cast<std::size_t>(k * width * width)];
     }
@@ -151,7 +155,8 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   for (std::size_t i = 0; i < rows; ++i) {
     const long cx = cell_[2 * i], cy = cell_[2 * i + 1];
     if (!is_slave(i)) {
-      for (int c = 0; c < 4; ++c) x[i] += weight_[4 * i + c] * coarse(cx + c % 2, cy + c / 2);
+      for (int c = 0; c < 4; ++c)
+        if (const std::int32_t k = compressed_[corner(i, c)]; k >= 0) x[i] += weight_[4 * i + c] * e[k];
     } else {
       const double* w = &slave_weight_[i * block];
       for (long by = 0; by < side; ++by)

@@ -126,14 +126,13 @@ void PpeSolver::sweep(int sweeps) {
   }
 }
 
-void PpeSolver::relax(Particles& particles, int sweeps) {
+void PpeSolver::relax(Particles& particles, int sweeps, double cell) {
   gather(particles);
-  sweep(sweeps);
-  complete_and_scatter(particles);
-}
-
-bool PpeSolver::relax(Particles& particles, int sweeps, double cell) {
-  gather(particles);
+  if (!(cell > 0.0)) {
+    sweep(sweeps);
+    complete_and_scatter(particles);
+    return;
+  }
   sweep(sweeps / 2);
   const std::size_t rows = system_.unknowns();
   row_x_.resize(rows);
@@ -145,11 +144,10 @@ bool PpeSolver::relax(Particles& particles, int sweeps, double cell) {
   // The wall rows (Eq. 20) extrapolate the fluid's pressure: the correction extrapolates too.
   wall_row_.resize(rows);
   for (std::size_t r = 0; r < rows; ++r) wall_row_[r] = system_.particle_of(r) >= particles.n_fluid;
-  const bool applied = coarse_.apply(system_.matrix(), system_.rhs().data(), row_x_.data(), row_y_.data(), cell, x_.data(),
-                                     wall_row_.data());
+  // Where the coarse system cannot be solved (coarse_correction.hpp) the sweeps go on without it.
+  coarse_.apply(system_.matrix(), system_.rhs().data(), row_x_.data(), row_y_.data(), cell, x_.data(), wall_row_.data());
   sweep(sweeps - sweeps / 2);
   complete_and_scatter(particles);
-  return applied;
 }
 
 double PpeSolver::relative_residual(const Particles& particles) {

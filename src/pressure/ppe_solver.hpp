@@ -57,10 +57,9 @@ class PpeSolver {
   // `sweeps` Jacobi sweeps x <- x + D^-1 (b - A x) on the assembled system (fluid and wall rows)
   // from the pressure now in `particles`, then completed as by complete_from_fluid. A smoother:
   // it damps the particle-scale part of the error and leaves the smooth part nearly as it was.
-  void relax(Particles& particles, int sweeps);
-  // The same with a coarse-grid correction (coarse_correction.hpp, cells of `cell` m) between
-  // the first sweeps / 2 sweeps and the rest. Returns whether the correction was applied.
-  bool relax(Particles& particles, int sweeps, double cell);
+  // With cell > 0 a coarse-grid correction (coarse_correction.hpp, cells of `cell` m) comes
+  // between the first sweeps / 2 sweeps and the rest.
+  void relax(Particles& particles, int sweeps, double cell = 0.0);
   // ||b - A x|| / ||b|| of the pressure now in `particles`, the solver's own residual measure
   // (one sparse product). 0 where b = 0.
   double relative_residual(const Particles& particles);

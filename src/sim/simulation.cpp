@@ -318,13 +318,9 @@ void Simulation::solve_pressure(StepReport& report) {
     // Jacobi sweeps smooth the particle-scale part of the prediction's (or the reused pressure's)
     // error, the part that local inputs do not predict; a coarse-grid correction between their
     // halves takes out the smooth, field-wide part, which the sweeps leave (README, ISPH_GNN).
-    if (config_.coarse_correction > 0.0) {
+    if (config_.relaxation_sweeps > 0 || config_.coarse_correction > 0.0) {
       t0 = clock_type::now();
       ppe_.relax(P, config_.relaxation_sweeps, config_.coarse_correction * config_.dx);
-      timings_.solve += seconds_since(t0);
-    } else if (config_.relaxation_sweeps > 0) {
-      t0 = clock_type::now();
-      ppe_.relax(P, config_.relaxation_sweeps);
       timings_.solve += seconds_since(t0);
     }
     // A few iterations of the PPE solver remove the prediction's particle-scale residual, which
