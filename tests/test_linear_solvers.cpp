@@ -4,6 +4,7 @@
 // count grows like the grid's side).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -53,15 +54,63 @@ TEST(AmgPreconditioner, IterationsDoNotGrowWithTheGrid) {
   EXPECT_GT(jacobi[1], 2 * jacobi[0]) << jacobi[0] << " " << jacobi[1];  // the contrast: a one-level method's count grows
 }
 
-TEST(AmgPreconditioner, WorksInAFixedSpaceWithIdentityRows) {
-  // The PPE's rows are a subset of the particles. The hierarchy lives in the particle space: a
-  // system over the even-numbered "particles" of a larger space solves as well as on its own.
+namespace {
+
+// `a` spread over a space of 2 a.rows + 3 rows: row r becomes row 2 r + 1, and the other rows are
+// placeholders x = 0 (the PPE's every_particle layout). Diagonal first in each row, or all the
+// columns in increasing order.
+isph::CsrMatrix spread(const isph::CsrMatrix& a, bool diagonal_first) {
+  isph::CsrMatrix s;
+  s.rows = 2 * a.rows + 3;
+  s.row_start.push_back(0);
+  for (std::size_t q = 0; q < s.rows; ++q) {
+    const std::size_t start = s.col.size();
+    if (q % 2 == 0 || q / 2 >= a.rows) {
+      s.col.push_back(std::uint32_t(q));
+      s.val.push_back(1.0);
+    } else {
+      const std::size_t r = q / 2;
+      if (diagonal_first) {
+        s.col.push_back(std::uint32_t(q));
+        s.val.push_back(a.val[a.diag[r]]);
+      }
+      for (std::uint32_t e = a.row_start[r]; e < a.row_start[r + 1]; ++e) {
+        if (diagonal_first && e == a.diag[r]) continue;
+        s.col.push_back(2 * a.col[e] + 1);
+        s.val.push_back(a.val[e]);
+      }
+    }
+    for (std::size_t e = start; e < s.col.size(); ++e)
+      if (s.col[e] == q) s.diag.push_back(std::uint32_t(e));
+    s.row_start.push_back(std::uint32_t(s.col.size()));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(AmgPreconditioner, WorksInAFixedSpaceWithPlaceholderRows) {
+  // The PPE's unknowns are a subset of the particles; for AMG it spreads them over a row per
+  // particle. Such a system solves as well as the unknowns' own. hypre works on a matrix with
+  // its diagonal first as it is, and on any other after a copy with the diagonal moved to the
+  // front: the two give the same V-cycle to the last bit.
   const isph::CsrMatrix a = convection_diffusion(64);
-  std::vector<std::uint32_t> particle_of(a.rows);
-  for (std::size_t r = 0; r < a.rows; ++r) particle_of[r] = std::uint32_t(2 * r + 1);
+  const isph::CsrMatrix first = spread(a, true), sorted = spread(a, false);
   isph::AmgPreconditioner m;
-  m.set_row_space(&particle_of, 2 * a.rows + 3);
-  EXPECT_LE(solve(a, m, 1e-8), 10);
+  EXPECT_LE(solve(first, m, 1e-8), 10);
+  isph::AmgPreconditioner m_first, m_sorted;
+  m_first.setup(first);
+  m_sorted.setup(sorted);
+  std::vector<double> r(first.rows), z_first(first.rows), z_sorted(first.rows);
+  for (std::size_t q = 0; q < r.size(); ++q) r[q] = q % 2 == 0 ? 0.0 : std::sin(0.1 * double(q));
+  m_first.apply(r.data(), z_first.data());
+  m_sorted.apply(r.data(), z_sorted.data());
+  double largest = 0.0;
+  for (std::size_t q = 0; q < r.size(); ++q) {
+    ASSERT_EQ(z_first[q], z_sorted[q]) << q;
+    largest = std::max(largest, std::abs(z_first[q]));
+  }
+  EXPECT_GT(largest, 0.0);
 }
 
 TEST(AmgPreconditioner, KeepsItsHierarchyForTheSetupInterval) {

@@ -64,8 +64,8 @@ struct AmgPreconditioner::Hypre {
   }
   void destroy_matrix() {
     if (matrix) {
-      // The shell only: its diagonal block's arrays are diag_i, diag_j and diag_data (hypre frees
-      // a CSR matrix's row pointers even where it does not own the data).
+      // The shell only: its diagonal block's arrays are the caller's or diag_i, diag_j and
+      // diag_data (hypre frees a CSR matrix's row pointers even where it does not own the data).
       hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(matrix);
       hypre_CSRMatrixI(d) = nullptr;
       hypre_CSRMatrixJ(d) = nullptr;
@@ -97,47 +97,49 @@ struct AmgPreconditioner::Hypre {
     x = static_cast<HYPRE_ParVector>(object);
   }
 
-  // The matrix in the space of `space` rows: row r of `a` becomes row map[r] (the identity map
-  // where map is null; map is increasing), and the rows no row of `a` reaches are identity rows.
-  // hypre's matrix is a shell over buffers kept here, so that no step allocates (and first-touches)
-  // a new matrix once the buffers have grown; hypre's diagonal block has each row's diagonal entry
-  // first.
-  void copy_matrix(const CsrMatrix& a, const std::vector<std::uint32_t>* map, std::size_t space) {
+  // hypre's matrix: a shell over `a`'s own arrays where each row has its diagonal entry first,
+  // else over a copy kept here with the diagonal moved to the front (kept, so that no step
+  // allocates and first-touches a new copy once the buffers have grown).
+  void wrap_matrix(const CsrMatrix& a) {
+    static_assert(sizeof(HYPRE_Int) == sizeof(std::uint32_t), "hypre's indices are 32-bit here");
     destroy_matrix();
-    const std::size_t n = a.rows;
-    const std::size_t nnz = a.nnz() + (space - n);
-    resize_for_overwrite(diag_i, space + 1);
-    resize_for_overwrite(diag_j, nnz);
-    resize_for_overwrite(diag_data, nnz);
-    std::size_t k = 0, p = 0;
-    auto identity_rows_until = [&](std::size_t until) {
-      for (; p < until; ++p) {
-        diag_i[p] = HYPRE_Int(k);
-        diag_j[k] = HYPRE_Int(p);
-        diag_data[k++] = 1.0;
+    const std::size_t n = a.rows, nnz = a.nnz();
+    bool diagonal_first = true;
+    for (std::size_t r = 0; r < n && diagonal_first; ++r) diagonal_first = a.diag[r] == a.row_start[r];
+    HYPRE_Int *i_array, *j_array;
+    double* data;
+    if (diagonal_first) {
+      // uint32 and int32 are the signed and unsigned forms of one type: they may alias.
+      i_array = reinterpret_cast<HYPRE_Int*>(const_cast<std::uint32_t*>(a.row_start.data()));
+      j_array = reinterpret_cast<HYPRE_Int*>(const_cast<std::uint32_t*>(a.col.data()));
+      data = const_cast<double*>(a.val.data());
+    } else {
+      resize_for_overwrite(diag_i, n + 1);
+      resize_for_overwrite(diag_j, nnz);
+      resize_for_overwrite(diag_data, nnz);
+      std::size_t k = 0;
+      for (std::size_t r = 0; r < n; ++r) {
+        diag_i[r] = HYPRE_Int(k);
+        diag_j[k] = HYPRE_Int(r);
+        diag_data[k++] = a.val[a.diag[r]];
+        for (std::uint32_t e = a.row_start[r]; e < a.row_start[r + 1]; ++e) {
+          if (e == a.diag[r]) continue;
+          diag_j[k] = HYPRE_Int(a.col[e]);
+          diag_data[k++] = a.val[e];
+        }
       }
-    };
-    for (std::size_t r = 0; r < n; ++r) {
-      const std::size_t target = map ? (*map)[r] : r;
-      identity_rows_until(target);
-      diag_i[p++] = HYPRE_Int(k);
-      diag_j[k] = HYPRE_Int(target);
-      diag_data[k++] = a.val[a.diag[r]];
-      for (std::uint32_t e = a.row_start[r]; e < a.row_start[r + 1]; ++e) {
-        if (e == a.diag[r]) continue;
-        diag_j[k] = HYPRE_Int(map ? (*map)[a.col[e]] : a.col[e]);
-        diag_data[k++] = a.val[e];
-      }
+      diag_i[n] = HYPRE_Int(k);
+      i_array = diag_i.data();
+      j_array = diag_j.data();
+      data = diag_data.data();
     }
-    identity_rows_until(space);
-    diag_i[space] = HYPRE_Int(k);
-    HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(space)};
-    matrix = hypre_ParCSRMatrixCreate(MPI_COMM_WORLD, HYPRE_BigInt(space), HYPRE_BigInt(space), starts, starts, 0,
+    HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
+    matrix = hypre_ParCSRMatrixCreate(MPI_COMM_WORLD, HYPRE_BigInt(n), HYPRE_BigInt(n), starts, starts, 0,
                                       HYPRE_Int(nnz), 0);
     hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(matrix);
-    hypre_CSRMatrixI(d) = diag_i.data();
-    hypre_CSRMatrixJ(d) = diag_j.data();
-    hypre_CSRMatrixData(d) = diag_data.data();
+    hypre_CSRMatrixI(d) = i_array;
+    hypre_CSRMatrixJ(d) = j_array;
+    hypre_CSRMatrixData(d) = data;
     hypre_CSRMatrixOwnsData(d) = 0;
     hypre_CSRMatrixInitialize(hypre_ParCSRMatrixOffd(matrix));
     hypre_ParCSRMatrixSetNumNonzeros(matrix);
@@ -171,18 +173,12 @@ AmgPreconditioner::AmgPreconditioner(AmgParameters params) : params_(params), hy
 
 AmgPreconditioner::~AmgPreconditioner() = default;
 
-void AmgPreconditioner::set_row_space(const std::vector<std::uint32_t>* particle_of, std::size_t space) {
-  particle_of_ = particle_of;
-  space_ = space;
-}
-
 void AmgPreconditioner::setup(const CsrMatrix& a) {
   ensure_mpi();
   Hypre& h = *hypre_;
-  if (!particle_of_) space_ = a.rows;
-  const bool resized = !h.b || space_ != std::size_t(hypre_ParVectorGlobalSize(reinterpret_cast<hypre_ParVector*>(h.b)));
-  if (resized) h.make_vectors(space_);
-  h.copy_matrix(a, particle_of_, space_);  // the fine level always smooths with this step's matrix
+  const bool resized = !h.b || a.rows != std::size_t(hypre_ParVectorGlobalSize(reinterpret_cast<hypre_ParVector*>(h.b)));
+  if (resized) h.make_vectors(a.rows);
+  h.wrap_matrix(a);  // the fine level always smooths with this step's matrix
   rows_ = a.rows;
   const bool rebuild = resized || rebuilds_next();
   if (rebuild) {
@@ -197,13 +193,11 @@ void AmgPreconditioner::apply(const double* r, double* z) const {
   Hypre& h = *hypre_;
   double* b = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.b)));
   double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.x)));
-  const std::uint32_t* map = particle_of_ ? particle_of_->data() : nullptr;
-  std::memset(b, 0, space_ * sizeof(double));  // zero on the identity rows
-  std::memset(x, 0, space_ * sizeof(double));  // the V-cycle starts from zero
-  for (std::size_t i = 0; i < rows_; ++i) b[map ? map[i] : i] = r[i];
+  std::memcpy(b, r, rows_ * sizeof(double));
+  std::memset(x, 0, rows_ * sizeof(double));  // the V-cycle starts from zero
   HYPRE_BoomerAMGSolve(h.amg, reinterpret_cast<HYPRE_ParCSRMatrix>(h.matrix), h.b, h.x);
   HYPRE_ClearAllErrors();  // "not converged" within one cycle is the intended use, not an error
-  for (std::size_t i = 0; i < rows_; ++i) z[i] = x[map ? map[i] : i];
+  std::memcpy(z, x, rows_ * sizeof(double));
 }
 
 }  // namespace isph

@@ -5,9 +5,15 @@
 // for a number of steps: a hierarchy built from an earlier step's matrix of the same size is still
 // a valid preconditioner of this step's matrix (BiCGSTAB iterates on the current matrix; an older
 // hierarchy only costs iterations). The PPE's unknowns change from step to step (free-surface
-// particles leave and join the system), so the hierarchy is built in a fixed space, one row per
-// particle: rows of the particles outside the system are identity rows, which decouple. A change of
-// that space (particles added or renumbered) forces a new hierarchy.
+// particles leave and join the system), so the PPE gives AMG a system in a fixed space, one row
+// per particle, the particles outside the system having placeholder rows x = 0, which decouple
+// (PpeLayout::every_particle). A change of that space (particles added or renumbered) forces a
+// new hierarchy.
+//
+// hypre's matrix is the caller's matrix itself where each row has its diagonal entry first (hypre's
+// layout, and the PPE's every_particle layout): no copy. Other matrices are copied, with the
+// diagonal moved to the front. The matrix passed to setup must stay in place, unchanged, until
+// the last apply before the next setup.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -29,11 +35,6 @@ class AmgPreconditioner final : public Preconditioner {
   AmgPreconditioner(const AmgPreconditioner&) = delete;
   AmgPreconditioner& operator=(const AmgPreconditioner&) = delete;
 
-  // The map from the matrix's rows to the rows of the fixed space (row r is particle
-  // particle_of[r] of `space`); kept by reference until the next call. Without it the space is
-  // the matrix's own rows. A space of another size gets a new hierarchy at the next setup.
-  void set_row_space(const std::vector<std::uint32_t>* particle_of, std::size_t space);
-
   void setup(const CsrMatrix& a) override;
   // The particles were renumbered: the next setup builds a new hierarchy.
   void invalidate() { solves_since_setup_ = params_.setup_interval; }
@@ -47,9 +48,7 @@ class AmgPreconditioner final : public Preconditioner {
   struct Hypre;  // hypre's handles, kept out of this header
   AmgParameters params_;
   std::unique_ptr<Hypre> hypre_;
-  const std::vector<std::uint32_t>* particle_of_ = nullptr;
-  std::size_t space_ = 0;   // rows of the space the hierarchy works in
-  std::size_t rows_ = 0;    // rows of the matrix of the last setup
+  std::size_t rows_ = 0;  // rows of the matrix of the last setup
   int solves_since_setup_ = 0;
   int setups_ = 0;
 };

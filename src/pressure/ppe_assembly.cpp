@@ -16,8 +16,11 @@ void PpeSystem::assemble(const PpeInputs& in) {
   const double rho0 = P.density;
 
   // Which particles are unknowns.
+  const bool every_particle = layout_ == PpeLayout::every_particle;
   row_of_.resize(n);
+  unknown_.resize(n);
   particle_of_.clear();
+  unknowns_ = 0;
   wall_weight_sum_.resize(n - nf);  // by wall particle
   if (in.surface_pressure) prescribed_.assign(n, 0.0);
   else prescribed_.clear();
@@ -35,8 +38,14 @@ void PpeSystem::assemble(const PpeInputs& in) {
       wall_weight_sum_[i - nf] = s;
       active = s > 0.0;
     }
-    row_of_[i] = active ? static_cast<std::uint32_t>(particle_of_.size()) : no_row;
-    if (active) particle_of_.push_back(static_cast<std::uint32_t>(i));
+    unknown_[i] = active;
+    unknowns_ += active;
+    if (!active && !every_particle) {
+      row_of_[i] = no_row;
+      continue;
+    }
+    row_of_[i] = static_cast<std::uint32_t>(particle_of_.size());
+    particle_of_.push_back(static_cast<std::uint32_t>(i));
   }
   const std::size_t rows = particle_of_.size();
   a_.rows = rows;
@@ -45,13 +54,15 @@ void PpeSystem::assemble(const PpeInputs& in) {
   b_.resize(rows);
   gamma_.assign(nf, 0.0);
 
-  // Row lengths: the diagonal plus every active neighbour (all of them inside the kernel support).
+  // Row lengths: the diagonal plus every unknown neighbour (all of them inside the kernel
+  // support); a placeholder row the diagonal alone.
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
     std::uint32_t len = 1;
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
-      if (row_of_[list.index[k]] != no_row) ++len;
+    if (unknown_[i])
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
+        if (unknown_[list.index[k]]) ++len;
     a_.row_start[r + 1] = len;
   }
   a_.row_start[0] = 0;
@@ -71,13 +82,19 @@ void PpeSystem::assemble(const PpeInputs& in) {
     std::uint32_t len = 1;
     col[0] = static_cast<std::uint32_t>(r);
     double diag = 0.0, rhs = 0.0;
+    if (!unknown_[i]) {  // a placeholder (every_particle layout): x = 0
+      val[0] = 1.0;
+      b_[r] = 0.0;
+      a_.diag[r] = a_.row_start[r];
+      continue;
+    }
     if (i < nf) {
       double known = 0.0;  // the prescribed neighbours' share, moved to the right-hand side
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const double c = in.laplacian ? in.laplacian[k] : in.conventional.laplacian_coefficient(ctx, i, k);
         diag += c;
-        const std::uint32_t j = list.index[k], rj = row_of_[j];
-        if (rj != no_row) { col[len] = rj; val[len] = -c; ++len; }
+        const std::uint32_t j = list.index[k];
+        if (unknown_[j]) { col[len] = row_of_[j]; val[len] = -c; ++len; }
         else known += c * prescribed(j);
       }
       const double reference = in.density_reference ? in.density_reference[i] : 1.0;
@@ -106,19 +123,20 @@ void PpeSystem::assemble(const PpeInputs& in) {
           const double un = (in.u_star[j] - in.u_star[i]) * nx + (in.v_star[j] - in.v_star[i]) * ny;
           rhs -= share * rho0 * w * dn * un / dt;
         }
-        const std::uint32_t rj = row_of_[j];
-        if (rj != no_row) { col[len] = rj; val[len] = -w; ++len; }
+        if (unknown_[j]) { col[len] = row_of_[j]; val[len] = -w; ++len; }
         else rhs += w * prescribed(j);
       }
     }
     val[0] = diag;
     b_[r] = rhs;
-    // Sort the row by column (rows are short: insertion sort).
-    for (std::uint32_t a = 1; a < len; ++a) {
+    // Sort the row by column (rows are short: insertion sort); every_particle: the entries after
+    // the diagonal.
+    const std::uint32_t first = every_particle ? 1 : 0;
+    for (std::uint32_t a = first + 1; a < len; ++a) {
       const std::uint32_t c = col[a];
       const double v = val[a];
       std::uint32_t b = a;
-      while (b > 0 && col[b - 1] > c) { col[b] = col[b - 1]; val[b] = val[b - 1]; --b; }
+      while (b > first && col[b - 1] > c) { col[b] = col[b - 1]; val[b] = val[b - 1]; --b; }
       col[b] = c; val[b] = v;
     }
     a_.diag[r] = static_cast<std::uint32_t>(std::find(col, col + len, static_cast<std::uint32_t>(r)) - col) + a_.row_start[r];
@@ -128,11 +146,11 @@ void PpeSystem::assemble(const PpeInputs& in) {
   double diag_sum = 0.0;
   std::size_t diag_count = 0;
   for (std::size_t r = 0; r < rows; ++r)
-    if (particle_of_[r] < nf) { diag_sum += a_.val[a_.diag[r]]; ++diag_count; }
+    if (particle_of_[r] < nf && unknown_[particle_of_[r]]) { diag_sum += a_.val[a_.diag[r]]; ++diag_count; }
   const double scale = diag_count > 0 ? diag_sum / double(diag_count) : 1.0;
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
-    if (particle_of_[r] < nf) continue;
+    if (particle_of_[r] < nf || !unknown_[particle_of_[r]]) continue;
     for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] *= scale;
     b_[r] *= scale;
   }

@@ -19,6 +19,12 @@
 // test calls interior, resting on a wall) makes the system singular. Such groups are found each
 // step (no row of the group is strictly diagonally dominant); their fluid particles get p = 0 like
 // free-surface particles and are reported by floating_particles().
+//
+// Two layouts of the rows (PpeLayout): one row per unknown, or one row per particle, the particles
+// whose pressure is prescribed then having the placeholder row x = 0 (their pressure is
+// prescribed(i)). The second is a space that stays the same from step to step, as a multigrid
+// hierarchy kept over several steps needs, with the diagonal entry first in each row, which is
+// hypre's layout: hypre works on the matrix itself (amg_preconditioner.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -63,29 +69,42 @@ struct PpeInputs {
   double normal_velocity_share = 1.0;  // the share of that step the wall rows carry
 };
 
+enum class PpeLayout {
+  unknowns,       // a row per unknown; columns in increasing order
+  every_particle  // a row per particle, in particle order; the diagonal entry first, then the
+                  // other columns in increasing order; placeholder rows x = 0 where prescribed
+};
+
 class PpeSystem {
  public:
   static constexpr std::uint32_t no_row = 0xffffffffu;
 
+  void set_layout(PpeLayout layout) { layout_ = layout; }  // from the next assembly on
   void assemble(const PpeInputs& in);
 
   const CsrMatrix& matrix() const { return a_; }
   const std::vector<double>& rhs() const { return b_; }
-  std::size_t unknowns() const { return a_.rows; }
-  // Row of particle i, or no_row where the pressure is prescribed (prescribed(i)).
+  std::size_t rows() const { return a_.rows; }
+  std::size_t unknowns() const { return unknowns_; }  // the rows that are not placeholders
+  // Row of particle i: no_row where the pressure is prescribed (prescribed(i)), except in the
+  // every_particle layout, where it is i.
   std::uint32_t row_of(std::size_t i) const { return row_of_[i]; }
+  // Whether particle i's pressure is prescribed (not an unknown), and its value then.
+  bool is_prescribed(std::size_t i) const { return !unknown_[i]; }
   double prescribed(std::size_t i) const { return prescribed_.empty() ? 0.0 : prescribed_[i]; }
   std::uint32_t particle_of(std::size_t row) const { return particle_of_[row]; }
-  const std::vector<std::uint32_t>& particle_map() const { return particle_of_; }  // by row
   // Source term gamma on fluid particles (0 on free-surface particles), Eq. (9).
   const std::vector<double>& gamma() const { return gamma_; }
   // Fluid particles whose pressure no Dirichlet condition reached (set to zero, see above).
   const std::vector<std::uint32_t>& floating_particles() const { return floating_; }
 
  private:
+  PpeLayout layout_ = PpeLayout::unknowns;
   CsrMatrix a_;
   std::vector<double> b_, gamma_;
   std::vector<std::uint32_t> row_of_, particle_of_;
+  std::vector<std::uint8_t> unknown_;  // by particle
+  std::size_t unknowns_ = 0;
   std::vector<double> wall_weight_sum_;  // by wall particle (index i - n_fluid)
   std::vector<double> prescribed_;  // the pressure of the particles without a row; empty: all 0
   std::vector<std::uint32_t> floating_, component_, stack_;

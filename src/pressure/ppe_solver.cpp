@@ -33,6 +33,7 @@ PpeSolver::PpeSolver(PpeSolverParameters params, Workspace& workspace) : params_
     case LinearSolverKind::bicgstab_jacobi: preconditioner_ = std::make_unique<JacobiPreconditioner>(); break;
     case LinearSolverKind::bicgstab_ilu0: preconditioner_ = std::make_unique<Ilu0Preconditioner>(); break;
     case LinearSolverKind::amg: {
+      system_.set_layout(PpeLayout::every_particle);  // hypre works on the PPE's own matrix
       auto amg = std::make_unique<AmgPreconditioner>(AmgParameters{params.amg_setup_interval});
       amg_ = amg.get();
       preconditioner_ = std::move(amg);
@@ -48,9 +49,9 @@ void PpeSolver::particles_renumbered() {
 bool PpeSolver::next_solve_is_fresh() const { return !amg_ || amg_->rebuilds_next(); }
 
 void PpeSolver::clamp_fluid_tension(const Particles& particles) {
-  const std::size_t rows = system_.unknowns(), nf = particles.n_fluid;
+  const std::size_t rows = system_.rows(), nf = particles.n_fluid;
   for (std::size_t r = 0; r < rows; ++r)
-    if (system_.particle_of(r) < nf) x_[r] = std::max(x_[r], 0.0);
+    if (system_.particle_of(r) < nf) x_[r] = std::max(x_[r], 0.0);  // placeholders are 0
   walls_from_fluid(particles);
 }
 
@@ -69,16 +70,18 @@ void PpeSolver::walls_from_fluid(const Particles& particles) {
 }
 
 void PpeSolver::gather(const Particles& particles) {
-  const std::size_t rows = system_.unknowns();
+  const std::size_t rows = system_.rows();
   x_.resize(rows);
-  for (std::size_t r = 0; r < rows; ++r) x_[r] = particles.p[system_.particle_of(r)];
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint32_t i = system_.particle_of(r);
+    x_[r] = system_.is_prescribed(i) ? 0.0 : particles.p[i];  // a placeholder row's x is 0
+  }
 }
 
 void PpeSolver::scatter(Particles& particles) const {
   const std::size_t n = particles.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t r = system_.row_of(i);
-    particles.p[i] = r == PpeSystem::no_row ? system_.prescribed(i) : x_[r];
+    particles.p[i] = system_.is_prescribed(i) ? system_.prescribed(i) : x_[system_.row_of(i)];
   }
 }
 
@@ -92,7 +95,6 @@ PpeSolveReport PpeSolver::solve_assembled(Particles& particles, int max_iteratio
   PpeSolveReport report;
   const auto t0 = std::chrono::steady_clock::now();
   gather(particles);
-  if (amg_) amg_->set_row_space(&system_.particle_map(), particles.size());
   preconditioner_->setup(system_.matrix());
   report.stats = bicgstab(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(), params_.tolerance,
                           max_iterations < 0 ? params_.max_iterations : max_iterations, *workspace_);
@@ -134,16 +136,20 @@ void PpeSolver::relax(Particles& particles, int sweeps, double cell) {
     return;
   }
   sweep(sweeps / 2);
-  const std::size_t rows = system_.unknowns();
+  const std::size_t rows = system_.rows();
   row_x_.resize(rows);
   row_y_.resize(rows);
   for (std::size_t r = 0; r < rows; ++r) {
     row_x_[r] = particles.x[system_.particle_of(r)];
     row_y_[r] = particles.y[system_.particle_of(r)];
   }
-  // The wall rows (Eq. 20) extrapolate the fluid's pressure: the correction extrapolates too.
+  // The wall rows (Eq. 20) extrapolate the fluid's pressure: the correction extrapolates too. A
+  // placeholder row (x = 0, every_particle layout) extrapolates from nothing: it stays 0.
   wall_row_.resize(rows);
-  for (std::size_t r = 0; r < rows; ++r) wall_row_[r] = system_.particle_of(r) >= particles.n_fluid;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint32_t i = system_.particle_of(r);
+    wall_row_[r] = i >= particles.n_fluid || system_.is_prescribed(i);
+  }
   // Where the coarse system cannot be solved (coarse_correction.hpp) the sweeps go on without it.
   coarse_.apply(system_.matrix(), system_.rhs().data(), row_x_.data(), row_y_.data(), cell, x_.data(), wall_row_.data());
   sweep(sweeps - sweeps / 2);
