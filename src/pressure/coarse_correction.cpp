@@ -39,24 +39,32 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
     weight_[4 * i + 3] = fu * fv;
   }
   // d: the largest cell distance of a matrix entry's two rows; m: the same over the slave rows'
-  // entries. A slave row's correction is its row's extrapolation of the correction of the rows
-  // it reads, x_i = -sum_j a_ij x_j / a_ii: weights on the nodes of a block of side 2 m + 2 about
-  // its cell.
+  // entries (maxima: the same on any number of threads).
   long d = 0, m = 0;
-  for (std::size_t i = 0; i < rows; ++i)
+  const long n_rows = static_cast<long>(rows);
+#pragma omp parallel for schedule(static) reduction(max : d, m)
+  for (long i = 0; i < n_rows; ++i)
     for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
       const std::uint32_t j = a.col[e];
       const long dist = std::max(std::labs(cell_[2 * j] - cell_[2 * i]), std::labs(cell_[2 * j + 1] - cell_[2 * i + 1]));
       d = std::max(d, dist);
-      if (is_slave(i)) m = std::max(m, dist);
+      if (is_slave(static_cast<std::size_t>(i))) m = std::max(m, dist);
     }
+  // A slave row's correction is its row's extrapolation of the correction of the rows it reads,
+  // x_i = -sum_j a_ij x_j / a_ii: weights on the nodes of a block of side 2 m + 2 about its cell,
+  // kept for the slave rows only (slot_ by row).
   const long side = 2 * m + 2;
   const std::size_t block = static_cast<std::size_t>(side * side);
-  slave_weight_.assign(slave ? rows * block : 0, 0.0);
+  slot_.assign(slave ? rows : 0, -1);
+  std::size_t slaves = 0;
+  if (slave)
+    for (std::size_t i = 0; i < rows; ++i)
+      if (is_slave(i)) slot_[i] = static_cast<std::int32_t>(slaves++);
+  slave_weight_.assign(slaves * block, 0.0);
   if (slave)
     for (std::size_t i = 0; i < rows; ++i) {
       if (!is_slave(i)) continue;
-      double* w = &slave_weight_[i * block];
+      double* w = &slave_weight_[static_cast<std::size_t>(slot_[i]) * block];
       const double diag = a.val[a.diag[i]];
       for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
         const std::uint32_t j = a.col[e];
@@ -89,36 +97,73 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   a.multiply(x, residual_.data());
   restricted_.assign(grid, 0.0);
   stencil_.assign(grid * static_cast<std::size_t>(width * width), 0.0);
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (is_slave(i)) continue;
-    const double r = b[i] - residual_[i];
-    const long cx = cell_[2 * i], cy = cell_[2 * i + 1];
-    double* row[4];
-    for (int c = 0; c < 4; ++c) {
-      const long k = corner(i, c);
-      restricted_[k] += weight_[4 * i + c] * r;
-      row[c] = &stencil_[static_cast<std::size_t>(k * width * width)];
-    }
-    for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
-      const std::uint32_t j = a.col[e];
-      // Offset of the node (cell of j + corner) from the node (cell of i + corner c), plus reach.
-      const long ox = cell_[2 * j] - cx + reach, oy = cell_[2 * j + 1] - cy + reach;
-      if (!is_slave(j)) {
-        for (int c = 0; c < 4; ++c) {
-          const double v = weight_[4 * i + c] * a.val[e];
-          double* at = row[c] + (oy - c / 2) * width + (ox - c % 2);
-          at[0] += v * weight_[4 * j];
-          at[1] += v * weight_[4 * j + 1];
-          at[width] += v * weight_[4 * j + 2];
-          at[width + 1] += v * weight_[4 * j + 3];
-        }
-      } else {
-        const double* w = &slave_weight_[j * block];
-        for (int c = 0; c < 4; ++c) {
-          const double v = weight_[4 * i + c] * a.val[e];
-          double* at = row[c] + (oy - m - c / 2) * width + (ox - m - c % 2);
-          for (long by = 0; by < side; ++by)
-            for (long bx = 0; bx < side; ++bx) at[by * width + bx] += v * w[by * side + bx];
+  // The independent rows by cell (stable: in row order within a cell).
+  const std::size_t cells = static_cast<std::size_t>((nx - 1) * (ny - 1));
+  cell_start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < rows; ++i)
+    if (!is_slave(i)) ++cell_start_[static_cast<std::size_t>(cell_[2 * i + 1] * (nx - 1) + cell_[2 * i]) + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  by_cell_.resize(cell_start_[cells]);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < rows; ++i)
+      if (!is_slave(i)) by_cell_[fill[static_cast<std::size_t>(cell_[2 * i + 1] * (nx - 1) + cell_[2 * i])]++] = static_cast<std::uint32_t>(i);
+  }
+  // Row i's part of A P, its entries' hats summed on the nodes within reach - 1 of its cell (a
+  // block of side 2 reach), then added, times each of its four hats, to the rows of P^T A P of
+  // its cell's corners. The cells are taken in four colours (the parities of their ix and iy):
+  // cells of one colour share no corner, so each colour's cells run in parallel, and every node
+  // adds its four cells' parts in the same order on any number of threads.
+  const long lside = 2 * reach, inner = reach - 1;
+  for (int colour = 0; colour < 4; ++colour) {
+    const long px = colour % 2, py = colour / 2;
+    const long cols = (nx - 1 - px + 1) / 2, lines = (ny - 1 - py + 1) / 2;
+#pragma omp parallel
+    {
+      std::vector<double> local(static_cast<std::size_t>(lside * lside));
+#pragma omp for schedule(dynamic, 16)
+      for (long q = 0; q < cols * lines; ++q) {
+        const long cx = px + 2 * (q % cols), cy = py + 2 * (q / cols);
+        const std::size_t c = static_cast<std::size_t>(cy * (nx - 1) + cx);
+        for (std::uint32_t t = cell_start_[c]; t < cell_start_[c + 1]; ++t) {
+          const std::uint32_t i = by_cell_[t];
+          std::fill(local.begin(), local.end(), 0.0);
+          // Without a slave among its entries the row's part lies in the block's middle, the
+          // nodes within d of its cell's corners.
+          long lo = inner - d, hi = inner + d + 2;
+          for (std::uint32_t e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
+            const std::uint32_t j = a.col[e];
+            const double v = a.val[e];
+            // The node (cell of j + corner) relative to the block's first node (cell of i - inner).
+            const long ox = cell_[2 * j] - cx + inner, oy = cell_[2 * j + 1] - cy + inner;
+            if (slot_.empty() || slot_[j] < 0) {
+              double* at = &local[static_cast<std::size_t>(oy * lside + ox)];
+              at[0] += v * weight_[4 * j];
+              at[1] += v * weight_[4 * j + 1];
+              at[lside] += v * weight_[4 * j + 2];
+              at[lside + 1] += v * weight_[4 * j + 3];
+            } else {
+              const double* w = &slave_weight_[static_cast<std::size_t>(slot_[j]) * block];
+              double* at = &local[static_cast<std::size_t>((oy - m) * lside + ox - m)];
+              lo = 0;
+              hi = lside;
+              for (long by = 0; by < side; ++by)
+                for (long bx = 0; bx < side; ++bx) at[by * lside + bx] += v * w[by * side + bx];
+            }
+          }
+          const double r = b[i] - residual_[i];
+          for (int k = 0; k < 4; ++k) {
+            const long node = corner(i, k);
+            const double h = weight_[4 * i + k];
+            restricted_[static_cast<std::size_t>(node)] += h * r;
+            // The block's first node, (cx - inner, cy - inner), lies at the offset
+            // (-inner - k % 2, -inner - k / 2) from this corner: column 1 - k % 2 and row 1 - k / 2
+            // of the corner's stencil, whose offsets start at -reach = -inner - 1.
+            double* row = &stencil_[static_cast<std::size_t>(node) * static_cast<std::size_t>(width * width)];
+            const long r0 = 1 - k / 2, c0 = 1 - k % 2;
+            for (long by = lo; by < hi; ++by)
+              for (long bx = lo; bx < hi; ++bx) row[(by + r0) * width + bx + c0] += h * local[static_cast<std::size_t>(by * lside + bx)];
+          }
         }
       }
     }
@@ -158,7 +203,7 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
       for (int c = 0; c < 4; ++c)
         if (const std::int32_t k = compressed_[corner(i, c)]; k >= 0) x[i] += weight_[4 * i + c] * e[k];
     } else {
-      const double* w = &slave_weight_[i * block];
+      const double* w = &slave_weight_[static_cast<std::size_t>(slot_[i]) * block];
       for (long by = 0; by < side; ++by)
         for (long bx = 0; bx < side; ++bx)
           if (w[by * side + bx] != 0.0) x[i] += w[by * side + bx] * coarse(cx - m + bx, cy - m + by);

@@ -32,7 +32,9 @@ class CoarseCorrection {
   std::vector<std::int32_t> cell_;  // 2 a row: the grid cell (ix, iy) of the row's position
   std::vector<double> weight_;      // 4 a row: its hats' values at the cell's corners
   std::vector<double> residual_, node_weight_, restricted_, stencil_;
-  std::vector<double> slave_weight_;  // a block of node weights a row, for the slave rows
+  std::vector<double> slave_weight_;  // a block of node weights a slave row
+  std::vector<std::int32_t> slot_;    // by row: its block in slave_weight_, or -1
+  std::vector<std::uint32_t> cell_start_, by_cell_;  // the independent rows by cell
   std::vector<std::int32_t> compressed_;  // by grid node: its coarse unknown, or -1
   std::size_t nodes_ = 0;
 };
