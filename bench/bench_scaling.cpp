@@ -72,14 +72,17 @@ int main(int argc, char** argv) {
                                   fmt::format("geometry.tank_height={}", 2.0 * depth),
                                   fmt::format("wave.height={}", 0.28 * depth), "resolution.dx=0.01",
                                   "resolution.max_particles=4000000", "time.end=100"};
-  if (pressure == "gnn") {
+  if (pressure == "gnn" || pressure == "gnn_cycle") {
     for (const char* s : {"solver.pressure=\"gnn\"", "solver.correction_iterations=0", "solver.gnn_start=0",
                           "solver.model=\"" ISPH_MODELS_DIR "/solitary_wave_s33.h5\""})
       set.push_back(s);
+    // The network as the main job runs it: two Jacobi sweeps, the coarse-grid correction, two sweeps.
+    if (pressure == "gnn_cycle")
+      for (const char* s : {"solver.relaxation_sweeps=4", "solver.coarse_correction=8"}) set.push_back(s);
   } else if (pressure == "bicgstab_jacobi" || pressure == "bicgstab_ilu0" || pressure == "amg") {
     set.push_back("solver.linear_solver=\"" + pressure + "\"");
   } else {
-    usage("--pressure must be bicgstab_jacobi, bicgstab_ilu0, amg or gnn");
+    usage("--pressure must be bicgstab_jacobi, bicgstab_ilu0, amg, gnn or gnn_cycle");
   }
   set.insert(set.end(), overrides.begin(), overrides.end());
   try {

@@ -4,7 +4,7 @@
 Runs build/bench/isph_bench_scaling for each flume of Table 1 (dx = 0.01 m; depth 0.25 m with
 lengths 10, 40 and 80 m, depth 0.5 m with lengths 80 and 160 m: 25k to 800k fluid particles) and each
 pressure method (Jacobi-BiCGSTAB, the paper's solver; ILU(0)-BiCGSTAB; AMG-BiCGSTAB; the network
-alone). Writes scaling.csv, scaling.md (the README's table) and the two plots of Fig. 25:
+alone; the network with the main job's cycle of Jacobi sweeps and a coarse-grid correction). Writes scaling.csv, scaling.md (the README's table) and the two plots of Fig. 25:
 pressure time per step against N, and the speed-up (PPE solve time per step over the network's
 prediction time per step) against N, with the whole step's speed-up beside it.
 
@@ -30,10 +30,17 @@ FLUMES = {  # Table 1: label -> (length, depth)
     "400k": (80.0, 0.5),
     "800k": (160.0, 0.5),
 }
-PRESSURES = ["bicgstab_jacobi", "bicgstab_ilu0", "amg", "gnn"]
+PRESSURES = ["bicgstab_jacobi", "bicgstab_ilu0", "amg", "gnn", "gnn_cycle"]
 PPE = ["bicgstab_jacobi", "bicgstab_ilu0", "amg"]
+NETWORKS = ["gnn", "gnn_cycle"]
 LABELS = {"bicgstab_jacobi": "Jacobi-BiCGSTAB", "bicgstab_ilu0": "ILU(0)-BiCGSTAB", "amg": "AMG-BiCGSTAB",
-          "gnn": "network (K = 0)"}
+          "gnn": "network (K = 0)", "gnn_cycle": "network + cycle (K = 0)"}
+
+
+def pressure_core_s(r):
+    """The PPE solve's time per step, or the network's prediction: its forward pass and, with the
+    cycle, the sweeps and the coarse correction (timed as the solve)."""
+    return r["gnn_s"] + r["solve_s"] if r["pressure"] in NETWORKS else r["solve_s"]
 FIELDS = ["label", "pressure", "repeats", "n_fluid", "n_total", "threads", "warmup", "steps", "ppe_iterations",
           "neighbours_s", "operators_s", "assembly_s", "solve_s", "gnn_s", "residuals_s", "rest_s", "pressure_s", "step_s",
           "particle_steps_per_s", "bytes_per_particle", "peak_bytes"]
@@ -81,28 +88,29 @@ def write_table(rows, path):
             r = by.get((l, p))
             if not r:
                 continue
-            it = f"{r['ppe_iterations']:.1f}" if p != "gnn" else "-"
-            core = r["gnn_s"] if p == "gnn" else r["solve_s"]
+            it = f"{r['ppe_iterations']:.1f}" if p not in NETWORKS else "-"
+            core = pressure_core_s(r)
             lines.append(f"| {l} | {r['n_fluid']} | {LABELS[p]} | {it} | {core * 1e3:.1f} | {r['pressure_s'] * 1e3:.1f} | "
                          f"{r['step_s'] * 1e3:.1f} | {r['particle_steps_per_s']:.3g} | {r['bytes_per_particle']:.0f} |")
     lines += ["", "The pressure stage: the PPE's assembly and solve; for the network its prediction (graph, inputs, "
               "forward pass, wall pressures), the PPE assembly that gives its input gamma and the wall rows, and the "
-              "two residuals it reports.", "",
+              "two residuals it reports; with the cycle, its sweeps and coarse correction too.", "",
               "Speed-up of the network (K = 0): the PPE solve's time per step over the network's prediction time per "
-              "step, the paper's definition; and the whole step's.", "",
-              "| flume | vs Jacobi (solve) | vs ILU(0) (solve) | vs AMG (solve) | whole step vs best PPE |",
-              "|---|---|---|---|---|"]
+              "step (the paper's definition; with the cycle, the prediction and the cycle); and the whole step's.", "",
+              "| flume | network | vs Jacobi (solve) | vs ILU(0) (solve) | vs AMG (solve) | whole step vs best PPE |",
+              "|---|---|---|---|---|---|"]
     for l in labels:
-        g = by.get((l, "gnn"))
-        if not g or g["gnn_s"] <= 0:
-            continue
-        cells = []
-        for p in PPE:
-            r = by.get((l, p))
-            cells.append(f"{r['solve_s'] / g['gnn_s']:.1f}x" if r else "-")
-        best = min((by[(l, p)] for p in PPE if (l, p) in by), key=lambda r: r["step_s"], default=None)
-        cells.append(f"{best['step_s'] / g['step_s']:.2f}x ({LABELS[best['pressure']]})" if best else "-")
-        lines.append(f"| {l} | " + " | ".join(cells) + " |")
+        for n in NETWORKS:
+            g = by.get((l, n))
+            if not g or pressure_core_s(g) <= 0:
+                continue
+            cells = [LABELS[n]]
+            for p in PPE:
+                r = by.get((l, p))
+                cells.append(f"{r['solve_s'] / pressure_core_s(g):.1f}x" if r else "-")
+            best = min((by[(l, p)] for p in PPE if (l, p) in by), key=lambda r: r["step_s"], default=None)
+            cells.append(f"{best['step_s'] / g['step_s']:.2f}x ({LABELS[best['pressure']]})" if best else "-")
+            lines.append(f"| {l} | " + " | ".join(cells) + " |")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
     return "\n".join(lines)
@@ -114,7 +122,7 @@ def plot(rows, out_dir):
     by = {(r["label"], r["pressure"]): r for r in rows}
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for p in PRESSURES:
-        pts = sorted((r["n_fluid"], r["solve_s"] if p != "gnn" else r["gnn_s"]) for r in rows if r["pressure"] == p)
+        pts = sorted((r["n_fluid"], pressure_core_s(r)) for r in rows if r["pressure"] == p)
         if pts:
             ax.loglog([a for a, _ in pts], [b for _, b in pts], "o-", label=LABELS[p])
     ax.set_xlabel("fluid particles N")
@@ -126,16 +134,18 @@ def plot(rows, out_dir):
     fig.savefig(os.path.join(out_dir, "scaling_pressure_time.png"), dpi=120)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    for p in PPE:
-        pts = []
-        for l in FLUMES:
-            r, g = by.get((l, p)), by.get((l, "gnn"))
-            if r and g and g["gnn_s"] > 0:
-                pts.append((g["n_fluid"], r["solve_s"] / g["gnn_s"], r["step_s"] / g["step_s"]))
-        if pts:
-            line, = ax.semilogx([a for a, _, _ in pts], [b for _, b, _ in pts], "o-", label=f"solve: {LABELS[p]}")
-            ax.semilogx([a for a, _, _ in pts], [c for _, _, c in pts], "s--", color=line.get_color(),
-                        label=f"whole step: {LABELS[p]}")
+    for n, marker in zip(NETWORKS, ("o", "^")):
+        for p in PPE:
+            pts = []
+            for l in FLUMES:
+                r, g = by.get((l, p)), by.get((l, n))
+                if r and g and pressure_core_s(g) > 0:
+                    pts.append((g["n_fluid"], r["solve_s"] / pressure_core_s(g), r["step_s"] / g["step_s"]))
+            if pts:
+                line, = ax.semilogx([a for a, _, _ in pts], [b for _, b, _ in pts], marker + "-",
+                                    label=f"{LABELS[n]}, solve: {LABELS[p]}")
+                ax.semilogx([a for a, _, _ in pts], [c for _, _, c in pts], marker + "--", color=line.get_color(),
+                            label=f"{LABELS[n]}, whole step: {LABELS[p]}")
     ax.axhline(85.0, color="k", lw=0.8, ls=":", label="paper, 800k (GPU network vs CPU BiCGSTAB)")
     ax.set_xlabel("fluid particles N")
     ax.set_ylabel("speed-up of the network")
