@@ -14,6 +14,7 @@ add_executable(isph_unit_tests
   test_wall_wetness.cpp
   test_surface_blend.cpp
   test_ppe_assembly.cpp
+  test_ppe_layout.cpp
   test_shifting.cpp
   test_wall_rows.cpp
   test_wall_contact.cpp
