@@ -191,13 +191,19 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
 
 void AmgPreconditioner::apply(const double* r, double* z) const {
   Hypre& h = *hypre_;
-  double* b = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.b)));
-  double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.x)));
-  std::memcpy(b, r, rows_ * sizeof(double));
-  std::memset(x, 0, rows_ * sizeof(double));  // the V-cycle starts from zero
+  // The V-cycle reads r and writes z in place: hypre's vectors lend their shells for the call
+  // (the cycle only reads its right-hand side).
+  hypre_Vector* b = hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.b));
+  hypre_Vector* x = hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.x));
+  double* const b_own = hypre_VectorData(b);
+  double* const x_own = hypre_VectorData(x);
+  hypre_VectorData(b) = const_cast<double*>(r);
+  hypre_VectorData(x) = z;
+  std::memset(z, 0, rows_ * sizeof(double));  // the V-cycle starts from zero
   HYPRE_BoomerAMGSolve(h.amg, reinterpret_cast<HYPRE_ParCSRMatrix>(h.matrix), h.b, h.x);
   HYPRE_ClearAllErrors();  // "not converged" within one cycle is the intended use, not an error
-  std::memcpy(z, x, rows_ * sizeof(double));
+  hypre_VectorData(b) = b_own;
+  hypre_VectorData(x) = x_own;
 }
 
 }  // namespace isph
