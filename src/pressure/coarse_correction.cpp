@@ -17,6 +17,16 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   long nx = 0;  // grid nodes a row, set below
   // Grid node of corner c (0-3: x then y) of row i's cell.
   const auto corner = [&](std::size_t i, int c) { return (cell_[2 * i + 1] + c / 2) * nx + cell_[2 * i] + c % 2; };
+  // Row i's cell, numbered x first over the (nx - 1) (ny - 1) cells.
+  const auto cell_index = [&](std::size_t i) { return static_cast<std::size_t>(cell_[2 * i + 1] * (nx - 1) + cell_[2 * i]); };
+  // Adds f times row j's four hats to a block of node values, `at` its entry for the first
+  // corner of j's cell, the block's rows `stride` apart.
+  const auto add_hats = [&](double* at, long stride, double f, std::uint32_t j) {
+    at[0] += f * weight_[4 * j];
+    at[1] += f * weight_[4 * j + 1];
+    at[stride] += f * weight_[4 * j + 2];
+    at[stride + 1] += f * weight_[4 * j + 3];
+  };
   double x0 = xs[0], y0 = ys[0], x1 = xs[0], y1 = ys[0];
   for (std::size_t i = 1; i < rows; ++i) {
     x0 = std::min(x0, xs[i]), x1 = std::max(x1, xs[i]);
@@ -71,11 +81,7 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
         if (e == a.diag[i] || is_slave(j)) continue;  // slaves extrapolate from the other rows only
         const double f = -a.val[e] / diag;
         const long ox = cell_[2 * j] - cell_[2 * i] + m, oy = cell_[2 * j + 1] - cell_[2 * i + 1] + m;
-        double* at = w + oy * side + ox;
-        at[0] += f * weight_[4 * j];
-        at[1] += f * weight_[4 * j + 1];
-        at[side] += f * weight_[4 * j + 2];
-        at[side + 1] += f * weight_[4 * j + 3];
+        add_hats(w + oy * side + ox, side, f, j);
       }
     }
   // The coarse matrix couples a node to the nodes within `reach` cells.
@@ -101,13 +107,13 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   const std::size_t cells = static_cast<std::size_t>((nx - 1) * (ny - 1));
   cell_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < rows; ++i)
-    if (!is_slave(i)) ++cell_start_[static_cast<std::size_t>(cell_[2 * i + 1] * (nx - 1) + cell_[2 * i]) + 1];
+    if (!is_slave(i)) ++cell_start_[cell_index(i) + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   by_cell_.resize(cell_start_[cells]);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < rows; ++i)
-      if (!is_slave(i)) by_cell_[fill[static_cast<std::size_t>(cell_[2 * i + 1] * (nx - 1) + cell_[2 * i])]++] = static_cast<std::uint32_t>(i);
+      if (!is_slave(i)) by_cell_[fill[cell_index(i)]++] = static_cast<std::uint32_t>(i);
   }
   // Row i's part of A P, its entries' hats summed on the nodes within reach - 1 of its cell (a
   // block of side 2 reach), then added, times each of its four hats, to the rows of P^T A P of
@@ -117,7 +123,7 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
   const long lside = 2 * reach, inner = reach - 1;
   for (int colour = 0; colour < 4; ++colour) {
     const long px = colour % 2, py = colour / 2;
-    const long cols = (nx - 1 - px + 1) / 2, lines = (ny - 1 - py + 1) / 2;
+    const long cols = (nx - px) / 2, lines = (ny - py) / 2;  // this colour's cells a line, lines
 #pragma omp parallel
     {
       std::vector<double> local(static_cast<std::size_t>(lside * lside));
@@ -136,12 +142,8 @@ bool CoarseCorrection::apply(const CsrMatrix& a, const double* b, const double* 
             const double v = a.val[e];
             // The node (cell of j + corner) relative to the block's first node (cell of i - inner).
             const long ox = cell_[2 * j] - cx + inner, oy = cell_[2 * j + 1] - cy + inner;
-            if (slot_.empty() || slot_[j] < 0) {
-              double* at = &local[static_cast<std::size_t>(oy * lside + ox)];
-              at[0] += v * weight_[4 * j];
-              at[1] += v * weight_[4 * j + 1];
-              at[lside] += v * weight_[4 * j + 2];
-              at[lside + 1] += v * weight_[4 * j + 3];
+            if (!is_slave(j)) {
+              add_hats(&local[static_cast<std::size_t>(oy * lside + ox)], lside, v, j);
             } else {
               const double* w = &slave_weight_[static_cast<std::size_t>(slot_[j]) * block];
               double* at = &local[static_cast<std::size_t>((oy - m) * lside + ox - m)];

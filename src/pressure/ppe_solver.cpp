@@ -130,12 +130,13 @@ void PpeSolver::sweep(int sweeps) {
 
 void PpeSolver::relax(Particles& particles, int sweeps, double cell) {
   gather(particles);
-  if (!(cell > 0.0)) {
-    sweep(sweeps);
-    complete_and_scatter(particles);
-    return;
-  }
   sweep(sweeps / 2);
+  if (cell > 0.0) coarse_correct(particles, cell);
+  sweep(sweeps - sweeps / 2);
+  complete_and_scatter(particles);
+}
+
+void PpeSolver::coarse_correct(const Particles& particles, double cell) {
   const std::size_t rows = system_.rows();
   row_x_.resize(rows);
   row_y_.resize(rows);
@@ -152,8 +153,6 @@ void PpeSolver::relax(Particles& particles, int sweeps, double cell) {
   }
   // Where the coarse system cannot be solved (coarse_correction.hpp) the sweeps go on without it.
   coarse_.apply(system_.matrix(), system_.rhs().data(), row_x_.data(), row_y_.data(), cell, x_.data(), wall_row_.data());
-  sweep(sweeps - sweeps / 2);
-  complete_and_scatter(particles);
 }
 
 double PpeSolver::relative_residual(const Particles& particles) {

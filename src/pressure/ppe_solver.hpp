@@ -92,6 +92,7 @@ class PpeSolver {
   std::vector<std::uint8_t> wall_row_;
   CoarseCorrection coarse_;
   void sweep(int sweeps);  // Jacobi sweeps on x_
+  void coarse_correct(const Particles& particles, double cell);  // the coarse-grid correction of x_
 };
 
 }  // namespace isph
