@@ -3,7 +3,7 @@
 # shipped dam-break model's spacing (dx = 0.01 m, H/dx = 30) -- with the PPE (ISPH_CQ), with the
 # hybrid ISPH_GNN (the model's prediction, eight PPE-solver iterations after it, guarded) and with
 # the network without Krylov iterations, its prediction smoothed by two Jacobi sweeps, a coarse-grid
-# correction on cells of 8 dx and two more sweeps (README, "Coarse-grid correction": without the
+# correction on cells of 8 dx and two more sweeps (docs/isph_gnn.md, "Coarse-grid correction": without the
 # correction a field-wide pressure oscillation sets in after t sqrt(g/H) = 4.5) -- and plots
 # sensor-1 pressure of all three against the experiment: out/dam_break_lobovsky_h300/sensor1.png.
 # Extra arguments go to every run.
