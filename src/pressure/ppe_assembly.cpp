@@ -1,6 +1,7 @@
 #include "pressure/ppe_assembly.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "core/work_array.hpp"
@@ -158,43 +159,48 @@ void PpeSystem::assemble(const PpeInputs& in) {
 }
 
 void PpeSystem::pin_floating_groups(std::size_t nf) {
+  // A row is anchored where it is strictly diagonally dominant: a Dirichlet value entered it.
+  // Every row the matrix's graph connects to an anchored one is tied to that value; the rows
+  // left over form the floating groups. The graph is the matrix's pattern, which is symmetric
+  // (a row has a column for every unknown neighbour, and pairs are symmetric), so a group is a
+  // connected component. Found breadth first from all anchored rows at once, a level a pass over
+  // the rows on all threads: which rows a level reaches does not depend on the order they are
+  // taken in. A row's state: not reached; in one of the two levels in hand (the frontier and the
+  // next, alternating); done.
+  constexpr std::uint8_t unreached = 0, done = 1, level_state[2] = {2, 3};
   const std::size_t rows = a_.rows;
-  constexpr std::uint32_t unvisited = 0xffffffffu, pinned = 0xfffffffeu;
-  component_.assign(rows, unvisited);
-  floating_.clear();
-  // Depth-first from `seed` over the rows marked `from` (marking them `to`), calling visit(r) on
-  // each row as it is taken from the stack.
-  const auto traverse = [&](std::size_t seed, std::uint32_t from, std::uint32_t to, auto&& visit) {
-    component_[seed] = to;
-    stack_.assign(1, static_cast<std::uint32_t>(seed));
-    while (!stack_.empty()) {
-      const std::uint32_t r = stack_.back();
-      stack_.pop_back();
-      visit(r);
+  reached_.resize(rows);
+#pragma omp parallel for schedule(static)
+  for (std::size_t r = 0; r < rows; ++r) {
+    double off = 0.0;
+    for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k)
+      if (k != a_.diag[r]) off += std::abs(a_.val[k]);
+    reached_[r] = a_.val[a_.diag[r]] > off * (1.0 + 1e-9) ? level_state[0] : unreached;
+  }
+  for (int level = 0;; ++level) {
+    const std::uint8_t frontier = level_state[level & 1], next = level_state[(level + 1) & 1];
+    bool grew = false;
+#pragma omp parallel for schedule(static) reduction(|| : grew)
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (std::atomic_ref<std::uint8_t>(reached_[r]).load(std::memory_order_relaxed) != frontier) continue;
       for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) {
-        const std::uint32_t q = a_.col[k];
-        if (k != a_.diag[r] && component_[q] == from) { component_[q] = to; stack_.push_back(q); }
+        std::atomic_ref<std::uint8_t> q(reached_[a_.col[k]]);
+        if (q.load(std::memory_order_relaxed) == unreached) {
+          q.store(next, std::memory_order_relaxed);
+          grew = true;
+        }
       }
+      std::atomic_ref<std::uint8_t>(reached_[r]).store(done, std::memory_order_relaxed);
     }
-  };
-  for (std::size_t seed = 0; seed < rows; ++seed) {
-    if (component_[seed] != unvisited) continue;
-    bool anchored = false;
-    traverse(seed, unvisited, static_cast<std::uint32_t>(seed), [&](std::uint32_t r) {
-      double off = 0.0;
-      for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k)
-        if (k != a_.diag[r]) off += std::abs(a_.val[k]);
-      if (a_.val[a_.diag[r]] > off * (1.0 + 1e-9)) anchored = true;
-    });
-    if (anchored) continue;
-    // The same traversal again, over the group just found, in the same order.
-    traverse(seed, static_cast<std::uint32_t>(seed), pinned, [&](std::uint32_t r) {
-      if (particle_of_[r] >= nf) return;
-      for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] = 0.0;
-      a_.val[a_.diag[r]] = 1.0;
-      b_[r] = 0.0;
-      floating_.push_back(particle_of_[r]);
-    });
+    if (!grew) break;
+  }
+  floating_.clear();
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (reached_[r] != unreached || particle_of_[r] >= nf) continue;
+    for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] = 0.0;
+    a_.val[a_.diag[r]] = 1.0;
+    b_[r] = 0.0;
+    floating_.push_back(particle_of_[r]);
   }
 }
 

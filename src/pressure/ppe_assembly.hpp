@@ -107,7 +107,8 @@ class PpeSystem {
   std::size_t unknowns_ = 0;
   std::vector<double> wall_weight_sum_;  // by wall particle (index i - n_fluid)
   std::vector<double> prescribed_;  // the pressure of the particles without a row; empty: all 0
-  std::vector<std::uint32_t> floating_, component_, stack_;
+  std::vector<std::uint32_t> floating_;
+  std::vector<std::uint8_t> reached_;  // by row, pin_floating_groups's search
   void pin_floating_groups(std::size_t n_fluid);
 };
 
