@@ -3,6 +3,7 @@
 // the one-level preconditioners need more iterations on a finer grid (for the Laplacian, Jacobi's
 // count grows like the grid's side).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +112,32 @@ TEST(AmgPreconditioner, WorksInAFixedSpaceWithPlaceholderRows) {
     largest = std::max(largest, std::abs(z_first[q]));
   }
   EXPECT_GT(largest, 0.0);
+}
+
+TEST(AmgPreconditioner, VCycleIsTheSameOnEveryThreadCount) {
+  // The V-cycle runs on all threads (hypre's own runs on one); its Gauss-Seidel sweeps work in a
+  // fixed number of blocks, so that its result does not depend on the threads: the same to the
+  // last bit on 1, 2 and 3 of them, with and without rows swept last. 128^2 unknowns, above the
+  // size from which the levels run in parallel.
+  const isph::CsrMatrix a = convection_diffusion(128);
+  std::vector<double> r(a.rows);
+  for (std::size_t q = 0; q < r.size(); ++q) r[q] = std::sin(0.01 * double(q)) + (q % 7 == 0 ? 1.0 : 0.0);
+  const int threads = omp_get_max_threads();
+  for (const std::size_t last : {a.rows, a.rows - a.rows / 10}) {
+    std::vector<std::vector<double>> z;
+    for (int t : {1, 2, 3}) {
+      omp_set_num_threads(t);
+      isph::AmgPreconditioner m;
+      m.sweep_last(last);
+      m.setup(a);
+      z.emplace_back(a.rows);
+      m.apply(r.data(), z.back().data());
+    }
+    omp_set_num_threads(threads);
+    for (std::size_t k = 1; k < z.size(); ++k)
+      for (std::size_t q = 0; q < a.rows; ++q) ASSERT_EQ(z[0][q], z[k][q]) << "threads " << k + 1 << ", row " << q;
+    EXPECT_GT(std::abs(z[0][a.rows / 2]), 0.0);
+  }
 }
 
 TEST(AmgPreconditioner, KeepsItsHierarchyForTheSetupInterval) {

@@ -3,9 +3,13 @@
 #include <HYPRE.h>
 #include <HYPRE_IJ_mv.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_ls.h>
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -43,6 +47,101 @@ void check(HYPRE_Int code, const char* what) {
     throw std::runtime_error(std::string("hypre: ") + what + " failed");
   }
 }
+
+// The V-cycle's kernels, on a CSR matrix with the position of each row's diagonal entry. They give
+// the same result on any number of threads: rows are computed apart, and the Gauss-Seidel sweep
+// works in a fixed number of blocks of rows.
+struct CsrView {
+  std::size_t n;
+  const HYPRE_Int *row_start, *col;
+  const double* val;
+  const HYPRE_Int* diag;
+};
+
+// Blocks of the hybrid Gauss-Seidel sweep: Gauss-Seidel within a block, Jacobi between blocks. A
+// fixed count (at most 64, of at least 1024 rows), so that the sweep does not depend on the
+// threads that share the blocks.
+std::size_t sweep_blocks(std::size_t n) { return std::clamp<std::size_t>(n / 1024, 1, 64); }
+
+// Levels smaller than this run on one thread (a parallel region costs more than their rows).
+constexpr std::size_t parallel_rows = 8192;
+
+// The rows [r0, r1) of one forward sweep on A x = b, in blocks: a row reads the entries swept
+// before it in its block, and those of the rows below r0 (swept earlier in the same sweep), as
+// they are now, and the other entries as they were before the sweep: x_old, or 0 in a sweep from
+// x = 0 (FromZero; x is then not read before it is written). x_r += (b - A x)_r / a_rr, so that
+// the diagonal needs no test.
+template <bool FromZero>
+void sweep_rows(const CsrView& a, const double* b, double* x, const double* x_old, std::size_t r0,
+                std::size_t r1) {
+  const std::size_t blocks = sweep_blocks(r1 - r0);
+#pragma omp parallel for schedule(static) if (blocks > 1 && r1 - r0 >= parallel_rows)
+  for (std::size_t q = 0; q < blocks; ++q) {
+    const std::size_t lo = r0 + (r1 - r0) * q / blocks, hi = r0 + (r1 - r0) * (q + 1) / blocks;
+    if (FromZero) std::fill(x + lo, x + hi, 0.0);
+    for (std::size_t r = lo; r < hi; ++r) {
+      double s = b[r];
+      for (HYPRE_Int k = a.row_start[r]; k < a.row_start[r + 1]; ++k) {
+        const std::size_t c = std::size_t(a.col[k]);
+        const bool now = c < r0 || c - lo < hi - lo;
+        s -= a.val[k] * (now ? x[c] : FromZero ? 0.0 : x_old[c]);
+      }
+      x[r] += s / a.val[a.diag[r]];
+    }
+  }
+}
+
+// One forward sweep on A x = b, from x (x_old a scratch array of A's size) or from x = 0 (x_old
+// null), the rows from `late` on after the others: on the finest level those are the PPE's wall
+// rows, which extrapolate the fluid's pressure (Eq. 20) and so need the fluid's swept values (with
+// them in blocks of their own beside the fluid's, BiCGSTAB took 4.3 iterations a solve in the
+// 400k flume instead of 2.5).
+void sweep(const CsrView& a, const double* b, double* x, double* x_old, std::size_t late) {
+  late = std::min(late, a.n);
+  if (!x_old) {
+    if (late > 0) sweep_rows<true>(a, b, x, nullptr, 0, late);
+    if (late < a.n) sweep_rows<true>(a, b, x, nullptr, late, a.n);
+    return;
+  }
+#pragma omp parallel for schedule(static) if (a.n >= parallel_rows)
+  for (std::size_t r = 0; r < a.n; ++r) x_old[r] = x[r];
+  if (late > 0) sweep_rows<false>(a, b, x, x_old, 0, late);
+  if (late < a.n) sweep_rows<false>(a, b, x, x_old, late, a.n);
+}
+
+// res = b - A x.
+void residual(const CsrView& a, const double* b, const double* x, double* res) {
+#pragma omp parallel for schedule(static) if (a.n >= parallel_rows)
+  for (std::size_t r = 0; r < a.n; ++r) {
+    double s = b[r];
+    for (HYPRE_Int k = a.row_start[r]; k < a.row_start[r + 1]; ++k) s -= a.val[k] * x[a.col[k]];
+    res[r] = s;
+  }
+}
+
+// coarse = P^T fine, P of `fine_rows` rows (one pass, in order: the sums' order is fixed).
+void restrict_to(const CsrView& p, const double* fine, double* coarse, std::size_t coarse_rows) {
+  std::fill(coarse, coarse + coarse_rows, 0.0);
+  for (std::size_t f = 0; f < p.n; ++f) {
+    const double v = fine[f];
+    for (HYPRE_Int k = p.row_start[f]; k < p.row_start[f + 1]; ++k) coarse[p.col[k]] += p.val[k] * v;
+  }
+}
+
+// fine += P coarse.
+void interpolate_add(const CsrView& p, const double* coarse, double* fine) {
+#pragma omp parallel for schedule(static) if (p.n >= parallel_rows)
+  for (std::size_t f = 0; f < p.n; ++f) {
+    double s = 0.0;
+    for (HYPRE_Int k = p.row_start[f]; k < p.row_start[f + 1]; ++k) s += p.val[k] * coarse[p.col[k]];
+    fine[f] += s;
+  }
+}
+
+CsrView view_of(hypre_ParCSRMatrix* m, const HYPRE_Int* diag) {
+  hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(m);
+  return {std::size_t(hypre_CSRMatrixNumRows(d)), hypre_CSRMatrixI(d), hypre_CSRMatrixJ(d), hypre_CSRMatrixData(d), diag};
+}
 }  // namespace
 
 struct AmgPreconditioner::Hypre {
@@ -52,6 +151,21 @@ struct AmgPreconditioner::Hypre {
   HYPRE_Solver amg = nullptr;
   std::vector<HYPRE_Int> diag_i, diag_j;
   std::vector<double> diag_data;
+
+  // hypre's hierarchy as the V-cycle reads it: the levels below the finest (their matrices and
+  // the interpolation from each to the level above), the coarsest level's LU factors, and the
+  // cycle's vectors. The finest level's matrix is the current step's (setup()'s).
+  struct Level {
+    CsrView a{}, p{};  // A of this level; P from it to the level above
+    std::vector<HYPRE_Int> diag;
+    std::vector<double> b, x;
+  };
+  std::vector<Level> levels;
+  Eigen::PartialPivLU<Eigen::MatrixXd> coarsest;
+  CsrView fine{};  // the finest level: the current matrix, as hypre sees it (wrap_matrix)
+  // One scratch array for every level: a level's residual until it is restricted, and its
+  // iterate before the sweep on the way up (their uses do not overlap).
+  std::vector<double> scratch;
 
   ~Hypre() {
     destroy_solver();
@@ -133,6 +247,7 @@ struct AmgPreconditioner::Hypre {
       j_array = diag_j.data();
       data = diag_data.data();
     }
+    fine = CsrView{n, i_array, j_array, data, i_array};  // each row's diagonal is its first entry
     HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
     matrix = hypre_ParCSRMatrixCreate(MPI_COMM_WORLD, HYPRE_BigInt(n), HYPRE_BigInt(n), starts, starts, 0,
                                       HYPRE_Int(nnz), 0);
@@ -161,9 +276,40 @@ struct AmgPreconditioner::Hypre {
     HYPRE_BoomerAMGSetInterpType(amg, 6);          // extended+i
     HYPRE_BoomerAMGSetPMaxElmts(amg, 4);           // interpolation truncated to 4 entries a row
     HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);  // the usual value in 2D
-    HYPRE_BoomerAMGSetRelaxType(amg, 3);           // hybrid Gauss-Seidel, one forward sweep
+    // hypre's own cycle (one forward hybrid Gauss-Seidel sweep down and up): apply() runs the
+    // same cycle itself, on every thread; these two options are what it follows.
+    HYPRE_BoomerAMGSetRelaxType(amg, 3);
     HYPRE_BoomerAMGSetNumSweeps(amg, 1);
     check(HYPRE_BoomerAMGSetup(amg, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix), b, x), "BoomerAMGSetup");
+    read_hierarchy();
+  }
+
+  void read_hierarchy() {
+    hypre_ParAMGData* data = reinterpret_cast<hypre_ParAMGData*>(amg);
+    const int count = hypre_ParAMGDataNumLevels(data);
+    hypre_ParCSRMatrix** a = hypre_ParAMGDataAArray(data);
+    hypre_ParCSRMatrix** p = hypre_ParAMGDataPArray(data);
+    levels.assign(std::size_t(std::max(count - 1, 0)), Level{});
+    for (int l = 1; l < count; ++l) {
+      Level& v = levels[std::size_t(l - 1)];
+      hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(a[l]);
+      const std::size_t n = std::size_t(hypre_CSRMatrixNumRows(d));
+      v.diag.assign(n, -1);
+      for (std::size_t r = 0; r < n; ++r)
+        for (HYPRE_Int k = hypre_CSRMatrixI(d)[r]; k < hypre_CSRMatrixI(d)[r + 1]; ++k)
+          if (std::size_t(hypre_CSRMatrixJ(d)[k]) == r) { v.diag[r] = k; break; }
+      v.a = view_of(a[l], v.diag.data());
+      v.p = view_of(p[l - 1], nullptr);
+      for (std::vector<double>* w : {&v.b, &v.x}) w->assign(n, 0.0);
+    }
+    // The coarsest level is solved exactly (hypre's choice too, Gaussian elimination).
+    hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(a[count - 1]);
+    const Eigen::Index m = hypre_CSRMatrixNumRows(d);
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(m, m);
+    for (Eigen::Index r = 0; r < m; ++r)
+      for (HYPRE_Int k = hypre_CSRMatrixI(d)[r]; k < hypre_CSRMatrixI(d)[r + 1]; ++k)
+        dense(r, hypre_CSRMatrixJ(d)[k]) += hypre_CSRMatrixData(d)[k];
+    coarsest.compute(dense);
   }
 };
 
@@ -191,19 +337,36 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
 
 void AmgPreconditioner::apply(const double* r, double* z) const {
   Hypre& h = *hypre_;
-  // The V-cycle reads r and writes z in place: hypre's vectors lend their shells for the call
-  // (the cycle only reads its right-hand side).
-  hypre_Vector* b = hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.b));
-  hypre_Vector* x = hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h.x));
-  double* const b_own = hypre_VectorData(b);
-  double* const x_own = hypre_VectorData(x);
-  hypre_VectorData(b) = const_cast<double*>(r);
-  hypre_VectorData(x) = z;
-  std::memset(z, 0, rows_ * sizeof(double));  // the V-cycle starts from zero
-  HYPRE_BoomerAMGSolve(h.amg, reinterpret_cast<HYPRE_ParCSRMatrix>(h.matrix), h.b, h.x);
-  HYPRE_ClearAllErrors();  // "not converged" within one cycle is the intended use, not an error
-  hypre_VectorData(b) = b_own;
-  hypre_VectorData(x) = x_own;
+  const CsrView& fine = h.fine;
+  if (h.levels.empty()) {  // one level: the exact solve of the hierarchy's matrix
+    Eigen::Map<Eigen::VectorXd>(z, Eigen::Index(fine.n)) =
+        h.coarsest.solve(Eigen::Map<const Eigen::VectorXd>(r, Eigen::Index(fine.n)));
+    return;
+  }
+  // V(1, 1) from z = 0: a forward sweep on the way down, the coarsest level solved, a forward
+  // sweep on the way up (hypre's relaxation type 3 on one thread, in blocks here).
+  h.scratch.resize(fine.n);
+  double* const scratch = h.scratch.data();
+  sweep(fine, r, z, nullptr, late_rows_);
+  residual(fine, r, z, scratch);
+  restrict_to(h.levels[0].p, scratch, h.levels[0].b.data(), h.levels[0].b.size());
+  const std::size_t last = h.levels.size() - 1;
+  for (std::size_t l = 0; l < last; ++l) {
+    Hypre::Level& v = h.levels[l];
+    sweep(v.a, v.b.data(), v.x.data(), nullptr, v.a.n);
+    residual(v.a, v.b.data(), v.x.data(), scratch);
+    restrict_to(h.levels[l + 1].p, scratch, h.levels[l + 1].b.data(), h.levels[l + 1].b.size());
+  }
+  Hypre::Level& c = h.levels[last];
+  Eigen::Map<Eigen::VectorXd>(c.x.data(), Eigen::Index(c.x.size())) =
+      h.coarsest.solve(Eigen::Map<const Eigen::VectorXd>(c.b.data(), Eigen::Index(c.b.size())));
+  for (std::size_t l = last; l-- > 0;) {
+    Hypre::Level& v = h.levels[l];
+    interpolate_add(h.levels[l + 1].p, h.levels[l + 1].x.data(), v.x.data());
+    sweep(v.a, v.b.data(), v.x.data(), scratch, v.a.n);
+  }
+  interpolate_add(h.levels[0].p, h.levels[0].x.data(), z);
+  sweep(fine, r, z, scratch, late_rows_);
 }
 
 }  // namespace isph

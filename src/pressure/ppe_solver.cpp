@@ -95,6 +95,7 @@ PpeSolveReport PpeSolver::solve_assembled(Particles& particles, int max_iteratio
   PpeSolveReport report;
   const auto t0 = std::chrono::steady_clock::now();
   gather(particles);
+  if (amg_) amg_->sweep_last(particles.n_fluid);  // every_particle layout: the wall rows come last
   preconditioner_->setup(system_.matrix());
   report.stats = bicgstab(system_.matrix(), *preconditioner_, system_.rhs().data(), x_.data(), params_.tolerance,
                           max_iterations < 0 ? params_.max_iterations : max_iterations, *workspace_);
