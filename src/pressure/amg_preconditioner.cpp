@@ -58,13 +58,15 @@ struct CsrView {
   const HYPRE_Int* diag;
 };
 
-// Blocks of the hybrid Gauss-Seidel sweep: Gauss-Seidel within a block, Jacobi between blocks. A
-// fixed count (at most 64, of at least 1024 rows), so that the sweep does not depend on the
-// threads that share the blocks.
-std::size_t sweep_blocks(std::size_t n) { return std::clamp<std::size_t>(n / 1024, 1, 64); }
-
 // Levels smaller than this run on one thread (a parallel region costs more than their rows).
 constexpr std::size_t parallel_rows = 8192;
+
+// Blocks of the hybrid Gauss-Seidel sweep: Gauss-Seidel within a block, Jacobi between blocks. A
+// count fixed by the rows alone (at most 64, of at least 1024 rows), so that the sweep does not
+// depend on the threads that share the blocks; one block, plain Gauss-Seidel, below the size
+// that runs in parallel (the blocks, run one after the other, cost 20 % more time a solve than
+// Gauss-Seidel on the Lobovsky case at H/dx 60).
+std::size_t sweep_blocks(std::size_t n) { return n < parallel_rows ? 1 : std::min<std::size_t>(n / 1024, 64); }
 
 // The rows [r0, r1) of one forward sweep on A x = b, in blocks: a row reads the entries swept
 // before it in its block, and those of the rows below r0 (swept earlier in the same sweep), as
@@ -75,7 +77,7 @@ template <bool FromZero>
 void sweep_rows(const CsrView& a, const double* b, double* x, const double* x_old, std::size_t r0,
                 std::size_t r1) {
   const std::size_t blocks = sweep_blocks(r1 - r0);
-#pragma omp parallel for schedule(static) if (blocks > 1 && r1 - r0 >= parallel_rows)
+#pragma omp parallel for schedule(static) if (blocks > 1)
   for (std::size_t q = 0; q < blocks; ++q) {
     const std::size_t lo = r0 + (r1 - r0) * q / blocks, hi = r0 + (r1 - r0) * (q + 1) / blocks;
     if (FromZero) std::fill(x + lo, x + hi, 0.0);
@@ -98,6 +100,16 @@ void sweep_rows(const CsrView& a, const double* b, double* x, const double* x_ol
 // 400k flume instead of 2.5).
 void sweep(const CsrView& a, const double* b, double* x, double* x_old, std::size_t late) {
   late = std::min(late, a.n);
+  if ((late == 0 || sweep_blocks(late) == 1) && (late == a.n || sweep_blocks(a.n - late) == 1)) {
+    // One block a phase: Gauss-Seidel in the rows' order, every entry read as it is now.
+    if (!x_old) std::fill(x, x + a.n, 0.0);
+    for (std::size_t r = 0; r < a.n; ++r) {
+      double s = b[r];
+      for (HYPRE_Int k = a.row_start[r]; k < a.row_start[r + 1]; ++k) s -= a.val[k] * x[a.col[k]];
+      x[r] += s / a.val[a.diag[r]];
+    }
+    return;
+  }
   if (!x_old) {
     if (late > 0) sweep_rows<true>(a, b, x, nullptr, 0, late);
     if (late < a.n) sweep_rows<true>(a, b, x, nullptr, late, a.n);
