@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -131,7 +130,7 @@ void residual(const CsrView& a, const double* b, const double* x, double* res) {
   }
 }
 
-// coarse = P^T fine, P of `fine_rows` rows (one pass, in order: the sums' order is fixed).
+// coarse = P^T fine (one pass over P's rows, in order: the sums' order is fixed).
 void restrict_to(const CsrView& p, const double* fine, double* coarse, std::size_t coarse_rows) {
   std::fill(coarse, coarse + coarse_rows, 0.0);
   for (std::size_t f = 0; f < p.n; ++f) {
@@ -337,7 +336,6 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
   const bool resized = !h.b || a.rows != std::size_t(hypre_ParVectorGlobalSize(reinterpret_cast<hypre_ParVector*>(h.b)));
   if (resized) h.make_vectors(a.rows);
   h.wrap_matrix(a);  // the fine level always smooths with this step's matrix
-  rows_ = a.rows;
   const bool rebuild = resized || rebuilds_next();
   if (rebuild) {
     h.build_hierarchy();

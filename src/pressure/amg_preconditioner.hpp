@@ -4,9 +4,10 @@
 // wall rows and the cq operators). hypre builds the hierarchy (coarse grids, interpolation,
 // coarse matrices); the V-cycle on it is this project's, because Debian's hypre runs on one thread:
 // V(1, 1) with one forward hybrid Gauss-Seidel sweep down and one up (Gauss-Seidel within each of
-// a fixed number of blocks of rows, Jacobi between them, so that it runs on every thread and
-// gives the same result on any number of them), the PPE's wall rows swept after the fluid's, and
-// the coarsest level solved exactly (LU), as hypre's own cycle does it with these options. The multigrid hierarchy costs several V-cycles to build, so it can be kept
+// a number of blocks of rows fixed by the level's size, Jacobi between them, so that it runs on
+// every thread and gives the same result on any number of them), the PPE's wall rows swept after
+// the fluid's, and the coarsest level solved exactly (LU), as hypre's own cycle does it with these
+// options. The multigrid hierarchy costs several V-cycles to build, so it can be kept
 // for a number of steps: a hierarchy built from an earlier step's matrix of the same size is still
 // a valid preconditioner of this step's matrix (BiCGSTAB iterates on the current matrix; an older
 // hierarchy only costs iterations). The PPE's unknowns change from step to step (free-surface
@@ -56,7 +57,6 @@ class AmgPreconditioner final : public Preconditioner {
   struct Hypre;  // hypre's handles, kept out of this header
   AmgParameters params_;
   std::unique_ptr<Hypre> hypre_;
-  std::size_t rows_ = 0;  // rows of the matrix of the last setup
   std::size_t late_rows_ = SIZE_MAX;  // sweep_last()
   int solves_since_setup_ = 0;
   int setups_ = 0;
