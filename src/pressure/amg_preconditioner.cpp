@@ -276,8 +276,6 @@ struct AmgPreconditioner::Hypre {
     destroy_solver();
     check(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
     HYPRE_BoomerAMGSetPrintLevel(amg, 0);
-    HYPRE_BoomerAMGSetMaxIter(amg, 1);  // one V-cycle per application
-    HYPRE_BoomerAMGSetTol(amg, 0.0);
     // Chosen on the flume at 100k particles and the Lobovsky dam break at H/dx = 60 (README,
     // "Linear solvers"): against symmetric Gauss-Seidel and standard coarsening, one forward
     // sweep and aggressive coarsening on the first level cost a few more iterations and less
