@@ -112,3 +112,57 @@ TEST(PpeSystem, PinsTheFluidOfAGroupThatNoDirichletRowReaches) {
   }
   EXPECT_GT(compared, 400u);
 }
+
+TEST(PpeSystem, NetworkInputsAreThoseOfTheWholeSystem) {
+  // What the network alone takes from the PPE (PpeContents::network_inputs): gamma, which
+  // particles are prescribed, the wall rows and the floating groups, the same to the last bit as
+  // the whole system's; its fluid rows keep their diagonal alone. On the cut tank with one body's
+  // surface cleared (a floating group), with a Dirichlet share on part of the other body, in both
+  // layouts of the rows.
+  CutTank t;
+  build(t);
+  const std::size_t nf = t.P.n_fluid, n = t.P.size();
+  for (std::size_t i = 0; i < nf; ++i)
+    if (t.P.x[i] < t.cut_left) t.P.free_surface[i] = 0;
+  std::vector<double> share(nf, 0.0);
+  for (std::size_t i = 0; i < nf; ++i)
+    if (t.P.x[i] > t.cut_right && t.P.y[i] > 0.4) share[i] = 0.3;
+  for (PpeLayout layout : {PpeLayout::unknowns, PpeLayout::every_particle}) {
+    SCOPED_TRACE(layout == PpeLayout::unknowns ? "unknowns" : "every particle");
+    PpeInputs in = inputs(t);
+    in.dirichlet_share = share.data();
+    PpeSystem whole, network;
+    whole.set_layout(layout);
+    network.set_layout(layout);
+    whole.assemble(in);
+    network.assemble(in, PpeContents::network_inputs);
+    EXPECT_TRUE(whole.whole());
+    EXPECT_FALSE(network.whole());
+    ASSERT_GT(whole.floating_particles().size(), 400u);
+    EXPECT_EQ(network.floating_particles(), whole.floating_particles());
+    EXPECT_EQ(network.gamma(), whole.gamma());
+    ASSERT_EQ(network.rows(), whole.rows());
+    EXPECT_EQ(network.unknowns(), whole.unknowns());
+    const CsrMatrix &a = whole.matrix(), &b = network.matrix();
+    std::size_t wall_rows = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(network.is_prescribed(i), whole.is_prescribed(i));
+      ASSERT_EQ(network.row_of(i), whole.row_of(i));
+      const std::uint32_t r = whole.row_of(i);
+      if (r == PpeSystem::no_row) continue;
+      EXPECT_EQ(b.val[b.diag[r]], a.val[a.diag[r]]);
+      EXPECT_EQ(network.rhs()[r], whole.rhs()[r]);
+      if (i < nf && !whole.is_prescribed(i)) {
+        EXPECT_EQ(b.row_start[r + 1] - b.row_start[r], 1u);
+        continue;
+      }
+      ASSERT_EQ(b.row_start[r + 1] - b.row_start[r], a.row_start[r + 1] - a.row_start[r]);
+      for (std::uint32_t k = 0; k < a.row_start[r + 1] - a.row_start[r]; ++k) {
+        EXPECT_EQ(b.col[b.row_start[r] + k], a.col[a.row_start[r] + k]);
+        EXPECT_EQ(b.val[b.row_start[r] + k], a.val[a.row_start[r] + k]);
+      }
+      wall_rows += i >= nf;
+    }
+    EXPECT_GT(wall_rows, 100u);
+  }
+}

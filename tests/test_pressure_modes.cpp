@@ -40,11 +40,14 @@ struct Outcome {
 
 // correction: iterations of the PPE solver after each prediction (0: the network's answer itself);
 // sweeps: Jacobi relaxation sweeps before them.
+// residuals: the network alone (gnn, nothing after the prediction) assembles the whole PPE, so
+// that the residuals are reported (solver.gnn_residuals).
 Outcome run_still_water(isph::PressureMode mode, const std::string& model, double seconds, int correction = 0,
-                        int sweeps = 0) {
+                        int sweeps = 0, bool residuals = false) {
   const double d = 0.2, dx = 0.01, width = 0.4;
   isph::CaseConfig c = isph::test::dam_break_config(width, 0.3, width, d, dx, seconds);
   c.pressure = mode;
+  c.gnn_residuals = residuals;
   c.model = model;
   c.gnn_start = 0.0;
   c.correction_iterations = correction;
@@ -111,7 +114,7 @@ TEST(PressureModes, CorrectionIterationsReduceTheWrongNetworksResidual) {
   // The 1e5 Pa-off network's residual is above that of p = 0, 1 (the guard rejects it on every
   // step above); forty PPE-solver iterations from it must bring it below 1.
   const std::string model = write_model("offset_corrected", false, 1.0e5f);
-  const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.01);
+  const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.01, 0, 0, true);
   const Outcome corrected = run_still_water(isph::PressureMode::gnn, model, 0.01, 40);
   EXPECT_GT(raw.residual_max, 1.0);
   EXPECT_LT(corrected.residual_max, 1.0);
@@ -125,10 +128,53 @@ TEST(PressureModes, RelaxationSweepsSmoothTheResidualOfAPrediction) {
   // modes, near 0 for smooth ones. The residual weighs the particle-scale part most, so four sweeps
   // must cut the largest residual over the steps by more than half, and keep the water at rest.
   const std::string model = write_model("hydrostatic_relaxed", false, 0.0f);
-  const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.1);
+  const Outcome raw = run_still_water(isph::PressureMode::gnn, model, 0.1, 0, 0, true);
   const Outcome relaxed = run_still_water(isph::PressureMode::gnn, model, 0.1, 0, 4);
   EXPECT_EQ(relaxed.gnn_steps, relaxed.steps);
   EXPECT_LT(relaxed.residual_max, 0.5 * raw.residual_max);
   EXPECT_LT(relaxed.max_speed, kAtRest);
   std::printf("largest residual of p = p_s: %.3g; after four Jacobi sweeps: %.3g\n", raw.residual_max, relaxed.residual_max);
+}
+
+TEST(PressureModes, NetworkAloneRunsTheSameOnItsInputsAsOnTheWholeSystem) {
+  // The network alone takes gamma, the prescribed particles, the wall rows (Eq. 20) and the
+  // floating groups from the PPE, not the system (PpeContents::network_inputs). A dam break with
+  // the persistence network, from the start, in both schemes and both layouts of the rows: every
+  // particle's position and pressure after 0.15 s must be those of the run that assembles the
+  // whole system (solver.gnn_residuals), to the last bit, while its residual columns are nan.
+  const std::string model = write_model("persistence_inputs", true, 0.0f);
+  for (const char* scheme : {"conventional", "cq"})
+    for (const char* solver : {"bicgstab_ilu0", "amg"}) {
+      SCOPED_TRACE(std::string(scheme) + ", " + solver);
+      std::vector<isph::Particles> end;
+      for (bool residuals : {true, false}) {
+        isph::CaseConfig c = isph::test::dam_break_config(0.8, 0.4, 0.3, 0.3, 0.02, 0.15);
+        c.scheme = scheme;
+        c.linear_solver = solver;
+        c.pressure = isph::PressureMode::gnn;
+        c.model = model;
+        c.gnn_start = 0.0;
+        c.gnn_residuals = residuals;
+        isph::Simulation sim(c);
+        const std::int64_t steps = std::lround(c.end / sim.dt());
+        for (std::int64_t k = 0; k < steps; ++k) {
+          const isph::StepReport r = sim.step();
+          ASSERT_EQ(r.pressure_source, isph::PressureSource::gnn);
+          ASSERT_EQ(std::isnan(r.gnn_residual), !residuals);
+          ASSERT_EQ(std::isnan(r.previous_residual), !residuals);
+        }
+        ASSERT_FALSE(sim.check_state());
+        end.push_back(sim.particles());
+      }
+      const isph::Particles &a = end[0], &b = end[1];
+      ASSERT_EQ(a.size(), b.size());
+      std::size_t moved = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.x[i], b.x[i]) << "particle " << i;
+        ASSERT_EQ(a.y[i], b.y[i]) << "particle " << i;
+        ASSERT_EQ(a.p[i], b.p[i]) << "particle " << i;
+        moved += a.is_fluid(i) && std::abs(a.u[i]) > 0.1;
+      }
+      EXPECT_GT(moved, 20u);  // the column has collapsed: the comparison is of a flow
+    }
 }

@@ -288,6 +288,7 @@ class Run {
       j["coarse_correction"] = config_.coarse_correction;
     }
     if (config_.pressure == PressureMode::hybrid) j["guard_residual"] = config_.guard_residual;
+    if (config_.pressure == PressureMode::gnn) j["gnn_residuals"] = !config_.network_alone();
     j["gnn_steps"] = stats_.gnn_steps;
     j["ppe_steps"] = stats_.ppe_steps;
     j["guard_fallbacks"] = stats_.guard_fallbacks;

@@ -123,6 +123,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.correction_iterations", c.correction_iterations);
   get(r, root, "solver.relaxation_sweeps", c.relaxation_sweeps);
   get(r, root, "solver.coarse_correction", c.coarse_correction);
+  get(r, root, "solver.gnn_residuals", c.gnn_residuals);
   get(r, root, "solver.linear_solver", c.linear_solver);
   get(r, root, "solver.amg_setup_interval", c.amg_setup_interval);
   get(r, root, "solver.tolerance", c.tolerance);
@@ -214,6 +215,10 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
            "must be 0 (none) or a cell size of at least 2 (in units of dx)");
   else if (c.coarse_correction > 0.0 && !corrects)
     wrong_mode("solver.coarse_correction");
+  if (c.gnn_residuals && c.pressure != PressureMode::gnn)
+    r.fail("solver.gnn_residuals", r.where(root, "solver.gnn_residuals"),
+           fmt::format("applies to pressure = \"gnn\" (the other modes report the residuals anyway), not to pressure = \"{}\"",
+                       to_string(c.pressure)));
   try {
     parse_linear_solver(c.linear_solver);
   } catch (const std::invalid_argument&) {

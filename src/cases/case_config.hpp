@@ -113,6 +113,11 @@ struct CaseConfig {
   // (pressure/coarse_correction.hpp), between the first half of the relaxation sweeps and the
   // second: the field-wide part of the error, which sweeps and local inputs leave. 0: none.
   double coarse_correction = 0.0;
+  // gnn with nothing after the prediction (no correction iterations, sweeps or coarse correction):
+  // true assembles the whole PPE each network step, to report the residuals of the network's and
+  // the previous step's pressure in it (diagnostics.csv: gnn_residual, previous_residual); false
+  // assembles only what the network needs (PpeContents::network_inputs), and those columns are nan.
+  bool gnn_residuals = false;
   std::string linear_solver = "bicgstab_ilu0";  // or "bicgstab_jacobi", "amg"
   int amg_setup_interval = 10;  // amg: PPE solves between two builds of the multigrid hierarchy
   double tolerance = 1e-6;
@@ -169,6 +174,11 @@ struct CaseConfig {
   int correction_iterations_used() const {
     if (correction_iterations >= 0) return correction_iterations;
     return pressure == PressureMode::hybrid ? kHybridCorrectionIterations : 0;
+  }
+  // Whether the network's steps need only the network's inputs of the PPE (see gnn_residuals).
+  bool network_alone() const {
+    return pressure == PressureMode::gnn && correction_iterations_used() == 0 && relaxation_sweeps == 0 &&
+           coarse_correction == 0.0 && !gnn_residuals;
   }
   // Whether the pressure stops being the full PPE solve at gnn_start (every mode but ppe).
   bool departs_from_ppe() const { return pressure != PressureMode::ppe; }

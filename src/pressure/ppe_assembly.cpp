@@ -7,8 +7,27 @@
 #include "core/work_array.hpp"
 
 namespace isph {
+namespace {
 
-void PpeSystem::assemble(const PpeInputs& in) {
+// A row's state in the search for floating groups (pin_floating_groups): not reached; done; or in
+// one of the two levels in hand (the frontier and the next, alternating). Anchored rows start in
+// the first level.
+constexpr std::uint8_t kUnreached = 0, kDone = 1, kLevel[2] = {2, 3};
+
+// Whether a row is anchored: strictly diagonally dominant, so that a Dirichlet value entered it.
+// Entry d of the row's n values is the diagonal.
+std::uint8_t anchor_state(const double* val, std::uint32_t n, std::uint32_t d) {
+  double off = 0.0;
+  for (std::uint32_t a = 0; a < n; ++a)
+    if (a != d) off += std::abs(val[a]);
+  return val[d] > off * (1.0 + 1e-9) ? kLevel[0] : kUnreached;
+}
+
+}  // namespace
+
+void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
+  contents_ = contents;
+  const bool whole_rows = contents == PpeContents::whole;
   const Particles& P = in.particles;
   const NeighbourList& list = in.pairs.neighbours;
   const PairGeometry& pg = in.pairs;
@@ -56,12 +75,12 @@ void PpeSystem::assemble(const PpeInputs& in) {
   gamma_.assign(nf, 0.0);
 
   // Row lengths: the diagonal plus every unknown neighbour (all of them inside the kernel
-  // support); a placeholder row the diagonal alone.
+  // support); a placeholder row the diagonal alone, and so a fluid row of the network's inputs.
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
     std::uint32_t len = 1;
-    if (unknown_[i])
+    if (unknown_[i] && (whole_rows || i >= nf))
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
         if (unknown_[list.index[k]]) ++len;
     a_.row_start[r + 1] = len;
@@ -69,17 +88,32 @@ void PpeSystem::assemble(const PpeInputs& in) {
   a_.row_start[0] = 0;
   for (std::size_t r = 0; r < rows; ++r) a_.row_start[r + 1] += a_.row_start[r];
   const std::size_t nnz = a_.row_start[rows];
+  if (!whole_rows && a_.col.capacity() > 2 * nnz) {  // the whole system's storage, no longer needed
+    std::vector<std::uint32_t>().swap(a_.col);
+    std::vector<double>().swap(a_.val);
+  }
   resize_for_overwrite(a_.col, nnz);
   resize_for_overwrite(a_.val, nnz);
+  reached_.resize(rows);
 
   const double dt = in.dt, alpha = in.alpha;
   const bool normal_velocity = in.u_star && in.v_star && in.wall_normal_x && in.wall_normal_y;
   const double share = in.normal_velocity_share;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel
+  {
+  // A fluid row of the network's inputs is formed here, and only its diagonal kept.
+  std::vector<std::uint32_t> row_col;
+  std::vector<double> row_val;
+#pragma omp for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
-    std::uint32_t* col = a_.col.data() + a_.row_start[r];
-    double* val = a_.val.data() + a_.row_start[r];
+    const bool kept = whole_rows || i >= nf || !unknown_[i];
+    if (!kept && row_col.size() < list.count(i) + 1) {
+      row_col.resize(list.count(i) + 1);
+      row_val.resize(list.count(i) + 1);
+    }
+    std::uint32_t* col = kept ? a_.col.data() + a_.row_start[r] : row_col.data();
+    double* val = kept ? a_.val.data() + a_.row_start[r] : row_val.data();
     std::uint32_t len = 1;
     col[0] = static_cast<std::uint32_t>(r);
     double diag = 0.0, rhs = 0.0;
@@ -130,6 +164,15 @@ void PpeSystem::assemble(const PpeInputs& in) {
     }
     val[0] = diag;
     b_[r] = rhs;
+    // A fluid row's anchor state, its off-diagonal magnitudes summed in the pairs' order; a wall
+    // row's comes after its scaling, below.
+    if (i < nf) reached_[r] = anchor_state(val, len, 0);
+    if (!kept) {  // a fluid row of the network's inputs: its diagonal alone
+      a_.col[a_.row_start[r]] = static_cast<std::uint32_t>(r);
+      a_.val[a_.row_start[r]] = diag;
+      a_.diag[r] = a_.row_start[r];
+      continue;
+    }
     // Sort the row by column (rows are short: insertion sort); every_particle: the entries after
     // the diagonal.
     const std::uint32_t first = every_particle ? 1 : 0;
@@ -141,6 +184,7 @@ void PpeSystem::assemble(const PpeInputs& in) {
       col[b] = c; val[b] = v;
     }
     a_.diag[r] = static_cast<std::uint32_t>(std::find(col, col + len, static_cast<std::uint32_t>(r)) - col) + a_.row_start[r];
+  }
   }
 
   // Scale the wall rows (serial sum: the result must not depend on the thread count).
@@ -155,48 +199,54 @@ void PpeSystem::assemble(const PpeInputs& in) {
     for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] *= scale;
     b_[r] *= scale;
   }
-  pin_floating_groups(nf);
-}
-
-void PpeSystem::pin_floating_groups(std::size_t nf) {
-  // A row is anchored where it is strictly diagonally dominant: a Dirichlet value entered it.
-  // Every row the matrix's graph connects to an anchored one is tied to that value; the rows
-  // left over form the floating groups. The graph is the matrix's pattern, which is symmetric
-  // (a row has a column for every unknown neighbour, and pairs are symmetric), so a group is a
-  // connected component. Found breadth first from all anchored rows at once, a level a pass over
-  // the rows on all threads: which rows a level reaches does not depend on the order they are
-  // taken in. A row's state: not reached; in one of the two levels in hand (the frontier and the
-  // next, alternating); done.
-  constexpr std::uint8_t unreached = 0, done = 1, level_state[2] = {2, 3};
-  const std::size_t rows = a_.rows;
-  reached_.resize(rows);
+  // Which wall and placeholder rows are anchored (the fluid rows were marked as they were formed).
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
-    double off = 0.0;
-    for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k)
-      if (k != a_.diag[r]) off += std::abs(a_.val[k]);
-    reached_[r] = a_.val[a_.diag[r]] > off * (1.0 + 1e-9) ? level_state[0] : unreached;
+    const std::size_t i = particle_of_[r];
+    if (i >= nf || !unknown_[i])
+      reached_[r] = anchor_state(a_.val.data() + a_.row_start[r], a_.row_start[r + 1] - a_.row_start[r],
+                                 a_.diag[r] - a_.row_start[r]);
   }
+  pin_floating_groups(list, nf);
+}
+
+void PpeSystem::pin_floating_groups(const NeighbourList& list, std::size_t nf) {
+  // Every row the matrix's graph connects to an anchored one is tied to that row's Dirichlet
+  // value; the rows left over form the floating groups. The graph is the matrix's pattern, which
+  // is symmetric (a row has a column for every unknown neighbour, and pairs are symmetric), so a
+  // group is a connected component. Found breadth first from all anchored rows at once, a level a
+  // pass over the rows on all threads: which rows a level reaches does not depend on the order
+  // they are taken in. A fluid row of the network's inputs, not kept, has its columns read from
+  // the pairs: its unknown neighbours' rows.
+  const bool whole_rows = whole();
+  const std::size_t rows = a_.rows;
   for (int level = 0;; ++level) {
-    const std::uint8_t frontier = level_state[level & 1], next = level_state[(level + 1) & 1];
+    const std::uint8_t frontier = kLevel[level & 1], next = kLevel[(level + 1) & 1];
     bool grew = false;
 #pragma omp parallel for schedule(static) reduction(|| : grew)
     for (std::size_t r = 0; r < rows; ++r) {
       if (std::atomic_ref<std::uint8_t>(reached_[r]).load(std::memory_order_relaxed) != frontier) continue;
-      for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) {
-        std::atomic_ref<std::uint8_t> q(reached_[a_.col[k]]);
-        if (q.load(std::memory_order_relaxed) == unreached) {
+      const auto reach = [&](std::uint32_t c) {
+        std::atomic_ref<std::uint8_t> q(reached_[c]);
+        if (q.load(std::memory_order_relaxed) == kUnreached) {
           q.store(next, std::memory_order_relaxed);
           grew = true;
         }
+      };
+      const std::size_t i = particle_of_[r];
+      if (whole_rows || i >= nf || !unknown_[i]) {
+        for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) reach(a_.col[k]);
+      } else {
+        for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
+          if (unknown_[list.index[k]]) reach(row_of_[list.index[k]]);
       }
-      std::atomic_ref<std::uint8_t>(reached_[r]).store(done, std::memory_order_relaxed);
+      std::atomic_ref<std::uint8_t>(reached_[r]).store(kDone, std::memory_order_relaxed);
     }
     if (!grew) break;
   }
   floating_.clear();
   for (std::size_t r = 0; r < rows; ++r) {
-    if (reached_[r] != unreached || particle_of_[r] >= nf) continue;
+    if (reached_[r] != kUnreached || particle_of_[r] >= nf) continue;
     for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) a_.val[k] = 0.0;
     a_.val[a_.diag[r]] = 1.0;
     b_[r] = 0.0;

@@ -25,6 +25,12 @@
 // prescribed(i)). The second is a space that stays the same from step to step, as a multigrid
 // hierarchy kept over several steps needs, with the diagonal entry first in each row, which is
 // hypre's layout: hypre works on the matrix itself (amg_preconditioner.hpp).
+//
+// Two contents (PpeContents): the whole system, or what the network alone needs (pressure = "gnn"
+// with no correction after the prediction): gamma, which particles are prescribed, the wall rows
+// of Eq. (20), which give the walls their pressure from the fluid's, and the floating groups. The
+// fluid rows are then formed one at a time, for the floating test and the wall rows' scale, and
+// not kept: only their diagonal is stored, and the system cannot be solved or its residual taken.
 #include <cstdint>
 #include <vector>
 
@@ -69,6 +75,11 @@ struct PpeInputs {
   double normal_velocity_share = 1.0;  // the share of that step the wall rows carry
 };
 
+enum class PpeContents {
+  whole,          // every row
+  network_inputs  // gamma, the prescribed particles, the wall rows and the floating groups (above)
+};
+
 enum class PpeLayout {
   unknowns,       // a row per unknown; columns in increasing order
   every_particle  // a row per particle, in particle order; the diagonal entry first, then the
@@ -80,7 +91,9 @@ class PpeSystem {
   static constexpr std::uint32_t no_row = 0xffffffffu;
 
   void set_layout(PpeLayout layout) { layout_ = layout; }  // from the next assembly on
-  void assemble(const PpeInputs& in);
+  void assemble(const PpeInputs& in, PpeContents contents = PpeContents::whole);
+  // Whether the last assembly holds the whole system (it can be solved and its residual taken).
+  bool whole() const { return contents_ == PpeContents::whole; }
 
   const CsrMatrix& matrix() const { return a_; }
   const std::vector<double>& rhs() const { return b_; }
@@ -100,6 +113,7 @@ class PpeSystem {
 
  private:
   PpeLayout layout_ = PpeLayout::unknowns;
+  PpeContents contents_ = PpeContents::whole;
   CsrMatrix a_;
   std::vector<double> b_, gamma_;
   std::vector<std::uint32_t> row_of_, particle_of_;
@@ -109,7 +123,8 @@ class PpeSystem {
   std::vector<double> prescribed_;  // the pressure of the particles without a row; empty: all 0
   std::vector<std::uint32_t> floating_;
   std::vector<std::uint8_t> reached_;  // by row, pin_floating_groups's search
-  void pin_floating_groups(std::size_t n_fluid);
+  // Finds the floating groups from the rows marked anchored in reached_, and pins their fluid rows.
+  void pin_floating_groups(const NeighbourList& list, std::size_t n_fluid);
 };
 
 }  // namespace isph

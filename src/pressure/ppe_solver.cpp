@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "core/stopwatch.hpp"
 #include "pressure/amg_preconditioner.hpp"
@@ -85,13 +86,19 @@ void PpeSolver::scatter(Particles& particles) const {
   }
 }
 
-double PpeSolver::assemble(const PpeInputs& in) {
+double PpeSolver::assemble(const PpeInputs& in, PpeContents contents) {
   const auto t0 = std::chrono::steady_clock::now();
-  system_.assemble(in);
+  system_.assemble(in, contents);
   return seconds_since(t0);
 }
 
+void PpeSolver::require_whole_system(const char* what) const {
+  if (!system_.whole())
+    throw std::logic_error(std::string(what) + " needs the whole PPE system; it was assembled with the network's inputs alone");
+}
+
 PpeSolveReport PpeSolver::solve_assembled(Particles& particles, int max_iterations) {
+  require_whole_system("the PPE solve");
   PpeSolveReport report;
   const auto t0 = std::chrono::steady_clock::now();
   gather(particles);
@@ -130,6 +137,7 @@ void PpeSolver::sweep(int sweeps) {
 }
 
 void PpeSolver::relax(Particles& particles, int sweeps, double cell) {
+  require_whole_system("relaxation");
   gather(particles);
   sweep(sweeps / 2);
   if (cell > 0.0) coarse_correct(particles, cell);
@@ -157,6 +165,7 @@ void PpeSolver::coarse_correct(const Particles& particles, double cell) {
 }
 
 double PpeSolver::relative_residual(const Particles& particles) {
+  require_whole_system("the PPE residual");
   gather(particles);
   const CsrMatrix& a = system_.matrix();
   const std::vector<double>& b = system_.rhs();

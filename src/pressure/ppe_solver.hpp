@@ -46,9 +46,11 @@ class PpeSolver {
   PpeSolver(PpeSolverParameters params, Workspace& workspace);
 
   // Assembles the system at the current positions (in every mode: the GNN modes take gamma, the
-  // rows and the residual from it); its assembly time is returned.
-  double assemble(const PpeInputs& in);
+  // rows and the residual from it; the network alone only what it needs, PpeContents); its
+  // assembly time is returned.
+  double assemble(const PpeInputs& in, PpeContents contents = PpeContents::whole);
   // Solves the assembled system from the pressure now in `particles` as the initial guess.
+  // solve_assembled, relax and relative_residual need the whole system (std::logic_error if not).
   PpeSolveReport solve_assembled(Particles& particles, int max_iterations = -1);
   // Takes the fluid pressure now in `particles` as the fluid part of the solution: zero where the
   // system prescribes it (free surface, floating groups), tension clamped where configured, and
@@ -82,6 +84,7 @@ class PpeSolver {
   // The rows x_ holds completed as the system prescribes (tension clamped where configured, or
   // the walls of Eq. (20) from the fluid) and written back to the particles.
   void complete_and_scatter(Particles& particles);
+  void require_whole_system(const char* what) const;
 
   PpeSolverParameters params_;
   PpeSystem system_;

@@ -221,7 +221,10 @@ StepReport Simulation::step() {
       surface_layer_pressure(P, pairs_, gy, in.dirichlet_share, options[2]);
       in.surface_pressure = options[2];
     }
-    timings_.assembly += ppe_.assemble(in);
+    // The network alone needs gamma, the prescribed particles, the wall rows and the floating
+    // groups of the PPE, not the system itself (PpeContents).
+    const bool inputs_only = config_.network_alone() && departs_this_step();
+    timings_.assembly += ppe_.assemble(in, inputs_only ? PpeContents::network_inputs : PpeContents::whole);
   }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
   solve_pressure(report);
@@ -291,23 +294,31 @@ void Simulation::fill_density_reference(double* reference) const {
     reference[i] = P.free_surface[i] ? 1.0 : rest_density_(distance[i]);
 }
 
+bool Simulation::departs_this_step() const {
+  const double t_next = static_cast<double>(clock_.step + 1) * dt_;
+  return config_.pressure != PressureMode::ppe && t_next >= gnn_start_ - 0.5 * dt_;
+}
+
 void Simulation::solve_pressure(StepReport& report) {
   Particles& P = particles_;
-  const double t_next = static_cast<double>(clock_.step + 1) * dt_;
   const auto take = [&](const PpeSolveReport& solve) {
     timings_.solve += solve.solve_seconds;
     report.ppe_iterations = solve.stats.iterations;
     report.ppe_residual = solve.stats.relative_residual;
     report.ppe_converged = solve.stats.converged;
   };
-  if (config_.pressure == PressureMode::ppe || t_next < gnn_start_ - 0.5 * dt_) {
+  if (!departs_this_step()) {
     take(ppe_.solve_assembled(P));
     report.pressure_source = PressureSource::ppe;
   } else {
-    p_before_gnn_.assign(P.p.begin(), P.p.end());
+    // Kept for a solve that may start again from it (a fallback, a warm start that breaks down).
+    const bool may_solve = config_.pressure == PressureMode::hybrid || config_.pressure == PressureMode::gnn_warmstart;
+    if (may_solve) p_before_gnn_.assign(P.p.begin(), P.p.end());
+    // The network alone without gnn_residuals has no system to take residuals in.
+    const bool residuals = ppe_.system().whole();
     auto t0 = clock_type::now();
     // The previous step's pressure in this step's system: the yardstick of a prediction.
-    report.previous_residual = ppe_.relative_residual(P);
+    report.previous_residual = residuals ? ppe_.relative_residual(P) : std::nan("");
     timings_.residuals += seconds_since(t0);
     t0 = clock_type::now();
     if (gnn_) {
@@ -335,7 +346,7 @@ void Simulation::solve_pressure(StepReport& report) {
       ppe_.complete_from_fluid(P);
     }
     t0 = clock_type::now();
-    report.gnn_residual = ppe_.relative_residual(P);
+    report.gnn_residual = residuals ? ppe_.relative_residual(P) : std::nan("");
     timings_.residuals += seconds_since(t0);
     report.pressure_source = config_.pressure == PressureMode::ppe_truncated ? PressureSource::ppe_truncated : PressureSource::gnn;
     // A solve from the prediction that breaks down (BiCGSTAB can, from a poor guess) or stops

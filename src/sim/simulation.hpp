@@ -157,6 +157,8 @@ class Simulation {
   // The pressure at r* by the configured mode, on the PPE system assembled there; fills the
   // report's PPE fields.
   void solve_pressure(StepReport& report);
+  // Whether this step's pressure departs from the PPE (the mode's, from gnn_start on).
+  bool departs_this_step() const;
 
   CaseConfig config_;
   Particles particles_;
