@@ -49,6 +49,7 @@ add_library(isph_core STATIC
   src/pressure/amg_preconditioner.cpp
   src/pressure/ppe_solver.cpp
   src/pressure/coarse_correction.cpp
+  src/pressure/gnn/bf16_dense.cpp
   src/pressure/gnn/gnn_model.cpp
   src/pressure/gnn/gnn_graph.cpp
   src/pressure/gnn/gnn_inference.cpp

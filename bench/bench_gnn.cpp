@@ -4,7 +4,8 @@
 // solve (BiCGSTAB with Jacobi and with ILU(0), relative residual 1e-6) against one forward pass
 // of the width-32, 2-layer network with random weights (GnnInference), and the graph build apart.
 // Not a test: it prints figures.
-//   build/bench/isph_bench_gnn [N_FLUID ...] [--reps R]    (default 1e4 1e5 8e5, R = 3)
+//   build/bench/isph_bench_gnn [N_FLUID ...] [--reps R] [--precision fp32|bf16]
+//   (default 1e4 1e5 8e5, R = 3, fp32; bf16: the dense layers' products in bfloat16, GnnPrecision)
 // The PPE times come from the project's own Simulation: a dam-break case whose column fills the
 // whole tank is water at rest with hydrostatic pressure; the first step is a warm-up, the next R
 // steps are timed (timings().solve: preconditioner setup + BiCGSTAB, not the assembly, which is
@@ -120,7 +121,7 @@ struct GnnResult {
   std::size_t edges = 0;
 };
 
-GnnResult time_gnn(const isph::Particles& P, int reps) {
+GnnResult time_gnn(const isph::Particles& P, int reps, isph::GnnPrecision precision) {
   GnnResult r;
   const std::size_t n = P.n_fluid;
   const isph::GnnModel model = random_model();
@@ -140,7 +141,7 @@ GnnResult time_gnn(const isph::Particles& P, int reps) {
     isph::build_gnn_graph(P.x.data(), P.y.data(), n, r0, model.arch.normalised_aggregation, graph);
     if (k > 0) graph_s.push_back(seconds_since(t0));
   }
-  isph::GnnInference engine(model);
+  isph::GnnInference engine(model, isph::best_gnn_kernels(), precision);
   for (int k = 0; k <= reps; ++k) {  // k = 0: warm-up (buffer allocation, first touch)
     const auto t0 = clock_type::now();
     engine.run(in.data(), graph, out.data());
@@ -156,16 +157,23 @@ GnnResult time_gnn(const isph::Particles& P, int reps) {
 int main(int argc, char** argv) {
   std::vector<double> sizes;
   int reps = 3;
+  isph::GnnPrecision precision = isph::GnnPrecision::fp32;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--reps" && a + 1 < argc) reps = std::max(1, std::atoi(argv[++a]));
-    else sizes.push_back(std::stod(arg));
+    else if (arg == "--precision" && a + 1 < argc) {
+      if (!isph::parse_gnn_precision(argv[++a], precision)) {
+        std::fprintf(stderr, "isph_bench_gnn: --precision must be %s\n", isph::gnn_precision_names());
+        return 2;
+      }
+    } else sizes.push_back(std::stod(arg));
   }
   if (sizes.empty()) sizes = {1e4, 1e5, 8e5};
   const char* coretype = std::getenv("OPENBLAS_CORETYPE");
   fmt::print("GNN forward vs PPE solve, still water, dx = {} m, {} OpenMP threads, OpenBLAS core {} (OPENBLAS_CORETYPE={}), "
-             "median of {} after one warm-up\n",
-             kDx, omp_get_max_threads(), openblas_get_corename(), coretype ? coretype : "unset", reps);
+             "median of {} after one warm-up; the network in {}\n",
+             kDx, omp_get_max_threads(), openblas_get_corename(), coretype ? coretype : "unset", reps,
+             isph::to_string(precision));
 
   struct Row {
     Tank tank;
@@ -179,7 +187,7 @@ int main(int argc, char** argv) {
     row.jacobi = time_ppe(row.tank, "bicgstab_jacobi", reps, nullptr);
     std::unique_ptr<isph::Simulation> sim;
     row.ilu0 = time_ppe(row.tank, "bicgstab_ilu0", reps, &sim);
-    row.gnn = time_gnn(sim->particles(), reps);
+    row.gnn = time_gnn(sim->particles(), reps, precision);
     sim.reset();
     fmt::print("  N = {} fluid ({} with walls), tank {} m x {} m: Simulation construction {:.2f} s / {:.2f} s, "
                "warm-up step {:.2f} s ({} it) / {:.2f} s ({} it) (Jacobi / ILU0); {} graph edges; first GNN call {:.4f} s\n",

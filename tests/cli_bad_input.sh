@@ -51,6 +51,7 @@ expect negative_sweeps "solver.relaxation_sweeps: must not be negative" "$base" 
 expect coarse_cell_too_small "solver.coarse_correction: must be 0 (none) or a cell size of at least 2" "$base" --set solver.pressure=ppe_truncated --set solver.correction_iterations=0 --set solver.coarse_correction=1
 expect coarse_with_ppe "solver.coarse_correction.*applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.coarse_correction=8
 expect sweeps_with_ppe "solver.relaxation_sweeps.*applies to the gnn, hybrid and ppe_truncated modes" "$base" --set solver.relaxation_sweeps=2
+expect unknown_gnn_precision "solver.gnn_precision: unknown precision 'fp16'" "$base" --set solver.pressure=gnn --set solver.model=m.h5 --set solver.gnn_precision=fp16
 expect residuals_with_hybrid "solver.gnn_residuals: applies to pressure = \"gnn\"" "$base" --set solver.pressure=hybrid --set solver.model=m.h5 --set solver.gnn_residuals=true
 slosh="$cases/sloshing_zhang_s32.toml"; wave="$cases/solitary_wave_zhang_s33.toml"; semi="$cases/dam_break_semicircle.toml"
 expect zero_omega "motion.omega_ratio: must be positive" "$slosh" --set motion.omega_ratio=0

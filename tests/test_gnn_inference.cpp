@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "pressure/gnn/bf16_dense.hpp"
 #include "pressure/gnn/gnn_graph.hpp"
 #include "pressure/gnn/gnn_inference.hpp"
 #include "pressure/gnn/gnn_model.hpp"
@@ -320,6 +323,109 @@ TEST(GnnInference, RejectsInvalidModelAndGraph) {
   g.offset = {0, 0, 0};  // one entry short
   std::vector<float> in(3 * kGnnInputs, 0.0f), out(3);
   EXPECT_THROW(engine.run(in.data(), g, out.data()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace isph
+
+namespace isph {
+namespace {
+
+// ---- The bfloat16 precision (bf16_dense.hpp, GnnPrecision::bf16) ---------------------------------
+
+// Largest |C - C_ref| over sum_k |a_k w_k| of its row and column: the error of a dot product
+// against the sum of its terms' magnitudes, which bounds it whatever the cancellation.
+double dense_error(std::size_t rows, int out, int in, const std::vector<float>& a, const std::vector<float>& w,
+                   const std::vector<float>& c0, float beta, const std::vector<float>& c, bool rounded) {
+  const auto value = [&](float x) { return rounded ? static_cast<double>(from_bf16(to_bf16(x))) : static_cast<double>(x); };
+  double worst = 0.0;
+  for (std::size_t r = 0; r < rows; ++r)
+    for (int o = 0; o < out; ++o) {
+      double s = beta * c0[r * out + o], m = std::abs(beta * c0[r * out + o]);
+      for (int k = 0; k < in; ++k) {
+        s += value(a[r * in + k]) * value(w[o * in + k]);
+        m += std::abs(static_cast<double>(a[r * in + k]) * w[o * in + k]);
+      }
+      worst = std::max(worst, std::abs(c[r * out + o] - s) / m);
+    }
+  return worst;
+}
+
+TEST(Bf16Dense, IsTheFloatSumOfTheRoundedOperandsProductsOnEveryPath) {
+  // Against the exact products of the operands rounded to bfloat16, summed in double: the float
+  // sum of in + 1 terms is within (in + 1) u = 65 x 6e-8 of the terms' magnitudes. Against the
+  // operands themselves: rounding each to 8 significant bits moves it by at most 2^-9 of itself,
+  // a product by at most 2^-8 of itself (plus the float sum): 2^-8 + 65 u. The instruction and the
+  // plain code must give the same bits (shapes with every block count, rows that leave a partial
+  // block, an input width with a 16-wide and a scalar remainder, beta 0 and 1).
+  const bool hardware = bf16_hardware_supported();
+  if (!hardware) std::printf("[ info ] this CPU has no AVX512_BF16: the plain code alone is checked\n");
+  Uniform u(51);
+  for (const int out : {16, 32, 48, 64})
+    for (const int in : {64, 32, 50})
+      for (const float beta : {0.0f, 1.0f}) {
+        const std::size_t rows = 23;
+        std::vector<float> a(rows * in), w(static_cast<std::size_t>(out) * in), c0(rows * out);
+        for (float& x : a) x = static_cast<float>(u(-2.0, 2.0));
+        for (float& x : w) x = static_cast<float>(u(-0.3, 0.3));
+        for (float& x : c0) x = static_cast<float>(u(-1.0, 1.0));
+        const Bf16Weights packed = pack_bf16_weights(w.data(), out, in);
+        std::vector<std::uint32_t> pairs(rows * in / 2);
+        std::vector<float> plain = c0, fast = c0;
+        bf16_dense(rows, a.data(), in, packed, beta, plain.data(), out, pairs.data(), false);
+        EXPECT_LT(dense_error(rows, out, in, a, w, c0, beta, plain, true), (in + 1) * 6e-8) << out << " x " << in;
+        EXPECT_LT(dense_error(rows, out, in, a, w, c0, beta, plain, false), std::ldexp(1.0, -8) + (in + 1) * 6e-8);
+        if (!hardware) continue;
+        bf16_dense(rows, a.data(), in, packed, beta, fast.data(), out, pairs.data(), true);
+        EXPECT_TRUE(same_bits(plain, fast)) << out << " x " << in << ", beta " << beta;
+      }
+}
+
+TEST(Bf16Dense, RoundsAsTheInstruction) {
+  // Nearest even (ties to the even 8-bit significand), denormals to signed zero, NaN made quiet,
+  // the largest float to infinity.
+  EXPECT_EQ(to_bf16(1.0f + 1.0f / 256), 0x3f80);
+  EXPECT_EQ(to_bf16(1.0f + 3.0f / 256), 0x3f82);
+  EXPECT_EQ(to_bf16(1e-39f), 0x0000);
+  EXPECT_EQ(to_bf16(-1e-39f), 0x8000);
+  EXPECT_EQ(to_bf16(std::bit_cast<float>(0x7f800001u)), 0x7fc0);
+  EXPECT_EQ(to_bf16(std::bit_cast<float>(0x7f7fffffu)), 0x7f80);
+  EXPECT_EQ(from_bf16(0x3f82), 1.0f + 2.0f / 128);
+}
+
+TEST(GnnInference, Bf16IsWithinItsRoundingOfTheReferenceAndTheSameOnEveryPath) {
+  // The dense layers of width-32 outputs (the encoder's second, two per message-passing layer)
+  // in bfloat16: each moves its output by at most 2^-8 of its terms' magnitudes (above), O(1) of
+  // the output's own scale for these unit-variance activations, and five of them run in series
+  // with O(1) gain: 5 x 2^-8 = 0.02 of the output scale allowed against the double reference.
+  // The same bits from the AVX-512 kernels (the instruction) and the generic ones (plain code),
+  // and on every thread count.
+  const GnnModel model = random_model(GnnArchitecture{}, 61);
+  const Points pts = jittered_lattice(64, 50, kDx, 62);
+  const std::vector<float> in = random_inputs(model, pts.size(), 63);
+  GnnGraph g;
+  build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), 1.7 * kDx, false, g);
+  std::vector<float> generic(pts.size());
+  GnnInference plain(model, GnnKernels::generic, GnnPrecision::bf16);
+  EXPECT_FALSE(plain.bf16_hardware());
+  plain.run(in.data(), g, generic.data());
+  const std::vector<double> ref = reference_forward(model, in, g);
+  const double err = max_relative_error(generic, ref, model);
+  std::vector<float> fp32(pts.size());
+  GnnInference(model).run(in.data(), g, fp32.data());
+  const double err32 = max_relative_error(fp32, ref, model);
+  std::printf("[ info ] bf16: max relative error %.2e (float32 %.2e)\n", err, err32);
+  EXPECT_LT(err, 5 * std::ldexp(1.0, -8));
+  EXPECT_GT(err, 10 * err32);  // the bfloat16 path did run
+  if (!gnn_kernels_supported(GnnKernels::avx512)) return;
+  GnnInference fast(model, GnnKernels::avx512, GnnPrecision::bf16);
+  EXPECT_EQ(fast.bf16_hardware(), bf16_hardware_supported());
+  for (const int threads : {1, 2, 3}) {
+    const ThreadCount scope(threads);
+    std::vector<float> out(pts.size());
+    fast.run(in.data(), g, out.data());
+    EXPECT_TRUE(same_bits(generic, out)) << threads << " threads";
+  }
 }
 
 }  // namespace

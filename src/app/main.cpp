@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--data", evaluate.data_dir, "Dataset directory")->required();
   evaluate_cmd->add_option("--split", evaluate.split, "train or test (default test)");
   evaluate_cmd->add_option("--frame-stride", evaluate.frame_stride, "Use every k-th frame (default 1)")->check(CLI::PositiveNumber);
+  evaluate_cmd->add_option("--precision", evaluate.precision, "The inference engine's precision: fp32 (default) or bf16");
 
   try {
     app.parse(argc, argv);

@@ -43,7 +43,8 @@ ModelRecord read_model_for(const std::string& model, const DatasetInfo& info) {
 // The network's p - p_s on one frame of a trajectory: its inputs and graph as the solver builds
 // them, through the inference engine. The buffers are reused from call to call.
 struct FramePredictor {
-  explicit FramePredictor(const ModelRecord& r) : record(r), engine(r.model) {}
+  explicit FramePredictor(const ModelRecord& r, GnnPrecision precision = GnnPrecision::fp32)
+      : record(r), engine(r.model, best_gnn_kernels(), precision) {}
   const ModelRecord& record;
   GnnInference engine;
   std::vector<float> inputs, out;
@@ -139,9 +140,12 @@ int model_evaluate_command(const ModelEvaluateOptions& o) {
     const DatasetInfo info = read_dataset_info(o.data_dir);
     const ModelRecord r = read_model_for(o.model, info);
     if (o.split != "train" && o.split != "test") throw std::runtime_error("--split must be train or test (got " + o.split + ")");
+    GnnPrecision precision;
+    if (!parse_gnn_precision(o.precision, precision))
+      throw std::runtime_error(fmt::format("--precision must be {} (got {})", gnn_precision_names(), o.precision));
     const std::vector<std::string>& groups = o.split == "train" ? info.train_groups : info.test_groups;
     const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
-    FramePredictor predictor(r);
+    FramePredictor predictor(r, precision);
     double e2 = 0, r2 = 0, q2 = 0;
     std::size_t frames = 0;
     for (const std::string& g : groups) {
@@ -161,8 +165,8 @@ int model_evaluate_command(const ModelEvaluateOptions& o) {
       }
     }
     const auto ratio = [&](double a) { return r2 > 0 ? std::sqrt(a / r2) : 0.0; };
-    fmt::print("{} on {} {} ({} trajectories, {} frames): relative L2 of p - p_s off the free surface {:.6f}, persistence {:.6f}\n",
-               o.model, o.data_dir, o.split, groups.size(), frames, ratio(e2), ratio(q2));
+    fmt::print("{} on {} {} ({} trajectories, {} frames, {}): relative L2 of p - p_s off the free surface {:.6f}, persistence {:.6f}\n",
+               o.model, o.data_dir, o.split, groups.size(), frames, to_string(precision), ratio(e2), ratio(q2));
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

@@ -4,10 +4,11 @@
 // `isph model predict MODEL.h5 --data DIR [--split test] [--trajectory 00000] [--frame 0] --out F.csv`:
 // runs the inference engine on one dataset frame and writes index, prediction, target, previous
 // (p - p_s of the fluid particles, Pa); prints the frame's relative L2 error off the free surface.
-// `isph model evaluate MODEL.h5 --data DIR [--split test] [--frame-stride 1]`: the one-step
+// `isph model evaluate MODEL.h5 --data DIR [--split test] [--frame-stride 1] [--precision fp32]`: the one-step
 // relative L2 error of p - p_s off the free surface over a whole split, summed over its frames as
 // the training log does, beside the persistence baseline (the previous pressure as the
 // prediction) on the same frames, so that a model can be scored on another dataset than its own.
+// --precision: the inference engine's (GnnPrecision; bf16, the dense layers' products in bfloat16).
 #include <string>
 
 namespace isph {
@@ -18,7 +19,7 @@ struct ModelPredictOptions {
 };
 
 struct ModelEvaluateOptions {
-  std::string model, data_dir, split = "test";
+  std::string model, data_dir, split = "test", precision = "fp32";
   int frame_stride = 1;
 };
 

@@ -280,7 +280,10 @@ class Run {
     j["h_over_dx"] = config_.h_over_dx;
     j["scheme"] = config_.scheme;
     j["pressure_mode"] = to_string(config_.pressure);
-    if (config_.uses_gnn()) j["model"] = config_.model;
+    if (config_.uses_gnn()) {
+      j["model"] = config_.model;
+      j["gnn_precision"] = config_.gnn_precision;
+    }
     if (config_.departs_from_ppe()) {
       j["gnn_start"] = config_.gnn_start_time();
       j["correction_iterations"] = config_.correction_iterations_used();

@@ -118,6 +118,9 @@ struct CaseConfig {
   // the previous step's pressure in it (diagnostics.csv: gnn_residual, previous_residual); false
   // assembles only what the network needs (PpeContents::network_inputs), and those columns are nan.
   bool gnn_residuals = false;
+  // The network's inference precision: "fp32", or "bf16" (the dense layers' products in
+  // bfloat16 with float sums, GnnPrecision; twice the multiply-adds a cycle on AVX512_BF16).
+  std::string gnn_precision = "fp32";
   std::string linear_solver = "bicgstab_ilu0";  // or "bicgstab_jacobi", "amg"
   int amg_setup_interval = 10;  // amg: PPE solves between two builds of the multigrid hierarchy
   double tolerance = 1e-6;

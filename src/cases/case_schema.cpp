@@ -113,6 +113,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "relaxation_sweeps", Type::integer, kAll, 0},
       {"solver", "coarse_correction", Type::number, kAll, 0},
       {"solver", "gnn_residuals", Type::boolean, kAll, 0},
+      {"solver", "gnn_precision", Type::string, kAll, 0},
       {"solver", "linear_solver", Type::string, kAll, 0},
       {"solver", "amg_setup_interval", Type::integer, kAll, 0},
       {"solver", "tolerance", Type::number, kAll, 0},

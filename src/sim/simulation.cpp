@@ -58,7 +58,11 @@ Simulation::Simulation(const CaseConfig& config)
       viscosity_(viscosity_parameters(config)),
       ppe_(ppe_parameters(config), workspace_),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
-  if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx);
+  if (config.uses_gnn()) {
+    GnnPrecision precision = GnnPrecision::fp32;
+    parse_gnn_precision(config.gnn_precision, precision);  // checked by the case's reader
+    gnn_ = std::make_unique<GnnPressure>(config.model, config.dx, precision);
+  }
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
   if (config.wall_normal_velocity > 0.0) scene_.wall_normals(wall_normal_x_, wall_normal_y_);
   place_walls(0.0);

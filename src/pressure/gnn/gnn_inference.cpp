@@ -37,8 +37,15 @@ class OpenBlasSingleThreaded {
 };
 
 // C (rows x out, ldc) = A (rows x in, lda) W^T + beta C, W the (out, in) row-major weight.
-void dense(std::size_t rows, int out, int in, const float* a, int lda, const float* w, float beta, float* c, int ldc) {
+void sgemm(std::size_t rows, int out, int in, const float* a, int lda, const float* w, float beta, float* c, int ldc) {
   cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, static_cast<int>(rows), out, in, 1.0f, a, lda, w, in, beta, c, ldc);
+}
+
+// The weight packed for bf16_dense where the precision asks for it and the shape allows; empty
+// (float32's sgemm) otherwise.
+Bf16Weights packed_if(GnnPrecision precision, const std::vector<float>& w, int out, int in) {
+  if (precision != GnnPrecision::bf16 || !bf16_dense_shape(out, in)) return {};
+  return pack_bf16_weights(w.data(), out, in);
 }
 
 // ---- Per-node kernel bodies, compiled once per instruction set below --------------------------
@@ -300,6 +307,17 @@ const GnnInference::KernelSet& kernel_set(GnnKernels k) {
 
 }  // namespace
 
+const char* to_string(GnnPrecision p) { return p == GnnPrecision::bf16 ? "bf16" : "fp32"; }
+
+const char* gnn_precision_names() { return "\"fp32\" or \"bf16\""; }
+
+bool parse_gnn_precision(const std::string& name, GnnPrecision& out) {
+  if (name == "fp32") out = GnnPrecision::fp32;
+  else if (name == "bf16") out = GnnPrecision::bf16;
+  else return false;
+  return true;
+}
+
 const char* to_string(GnnKernels k) {
   switch (k) {
     case GnnKernels::avx512: return "avx512";
@@ -335,10 +353,12 @@ GnnInference::Buffer GnnInference::allocate(std::size_t floats) {
   return Buffer(p);
 }
 
-GnnInference::GnnInference(const GnnModel& model, GnnKernels kernels) : kernels_(kernels), k_(&kernel_set(kernels)) {
+GnnInference::GnnInference(const GnnModel& model, GnnKernels kernels, GnnPrecision precision)
+    : kernels_(kernels), precision_(precision), k_(&kernel_set(kernels)) {
   check_gnn_model(model);
   if (!gnn_kernels_supported(kernels))
     throw std::invalid_argument(std::string("GnnInference: this CPU cannot run the ") + to_string(kernels) + " kernels");
+  bf16_hardware_ = precision == GnnPrecision::bf16 && kernels == GnnKernels::avx512 && bf16_hardware_supported();
   arch_ = model.arch;
   width_ = arch_.width;
   decoder_width_ = arch_.decoder_width;
@@ -362,17 +382,28 @@ GnnInference::GnnInference(const GnnModel& model, GnnKernels kernels) : kernels_
     p.self_bias = mp.self.bias;
     p.out_weight = mp.out.weight;
     p.out_bias = mp.out.bias;
+    p.self_neighbour_bf16 = packed_if(precision, p.self_neighbour, w, 2 * w);
+    p.out_weight_bf16 = packed_if(precision, p.out_weight, w, w);
     layers_.push_back(std::move(p));
   }
+  encoder2_bf16_ = packed_if(precision, encoder2_weight_, w, w);
   decoder1_weight_ = model.decoder1.weight;
   decoder1_bias_ = model.decoder1.bias;
   decoder2_weight_ = model.decoder2.weight;
   decoder2_bias_ = model.decoder2.bias[0];
+  decoder1_bf16_ = packed_if(precision, decoder1_weight_, arch_.decoder_width, w);
   normalisation_ = model.normalisation;
   // Per thread: the [y | M] operand of a tile and one tile of the widest hidden layer, each
   // rounded to 64 bytes so that threads never share a cache line.
   operand_floats_ = (kTileRows * 2 * static_cast<std::size_t>(w) + 15) / 16 * 16;
   hidden_floats_ = (kTileRows * static_cast<std::size_t>(std::max(w, decoder_width_)) + 15) / 16 * 16;
+  pairs_words_ = precision == GnnPrecision::bf16 ? (kTileRows * static_cast<std::size_t>(w) + 15) / 16 * 16 : 0;
+}
+
+void GnnInference::dense(std::size_t rows, int out, int in, const float* a, int lda, const float* w,
+                         const Bf16Weights& wb, float beta, float* c, int ldc, const Scratch& s) const {
+  if (wb.packed.empty()) sgemm(rows, out, in, a, lda, w, beta, c, ldc);
+  else bf16_dense(rows, a, lda, wb, beta, c, ldc, s.pairs, bf16_hardware_);
 }
 
 void GnnInference::reserve(std::size_t nodes) {
@@ -386,7 +417,7 @@ void GnnInference::reserve(std::size_t nodes) {
 
 void GnnInference::ensure_threads(std::size_t threads) {
   if (threads <= threads_) return;
-  scratch_ = allocate(threads * (operand_floats_ + hidden_floats_));
+  scratch_ = allocate(threads * (operand_floats_ + hidden_floats_ + pairs_words_));
   threads_ = threads;
   ++allocations_;
 }
@@ -405,8 +436,9 @@ void GnnInference::run(const float* inputs, const GnnGraph& graph, float* out) {
 #pragma omp parallel
   {
     Scratch s;
-    s.operand = scratch_.get() + static_cast<std::size_t>(omp_get_thread_num()) * (operand_floats_ + hidden_floats_);
+    s.operand = scratch_.get() + static_cast<std::size_t>(omp_get_thread_num()) * (operand_floats_ + hidden_floats_ + pairs_words_);
     s.hidden = s.operand + operand_floats_;
+    s.pairs = reinterpret_cast<std::uint32_t*>(s.hidden + hidden_floats_);
 #pragma omp for schedule(static)
     for (std::size_t t = 0; t < tiles; ++t) {
       const std::size_t row0 = t * kTileRows, rows = std::min(kTileRows, n - row0);
@@ -432,7 +464,7 @@ void GnnInference::encode_tile(const float* inputs, std::size_t row0, std::size_
   const int w = width_;
   k_->encode_hidden(inputs + row0 * kGnnInputs, rows, normalisation_.input_mean.data(), normalisation_.input_std.data(),
                     encoder1_t_.data(), encoder1_bias_.data(), w, s.hidden);
-  dense(rows, w, w, s.hidden, w, encoder2_weight_.data(), 0.0f, h_.get() + row0 * w, w);
+  dense(rows, w, w, s.hidden, w, encoder2_weight_.data(), encoder2_bf16_, 0.0f, h_.get() + row0 * w, w, s);
 }
 
 // operand = [y | A y] of the tile; hidden = gelu(operand [S | B]^T + b_S); h += hidden C^T (b_C
@@ -442,9 +474,9 @@ void GnnInference::layer_tile(std::size_t l, const GnnGraph& graph, std::size_t 
   const int w = width_;
   const PackedLayer& layer = layers_[l];
   k_->gather_messages(graph, row0, rows, y_[l % 2].get(), w, s.operand);
-  dense(rows, w, 2 * w, s.operand, 2 * w, layer.self_neighbour.data(), 0.0f, s.hidden, w);
+  dense(rows, w, 2 * w, s.operand, 2 * w, layer.self_neighbour.data(), layer.self_neighbour_bf16, 0.0f, s.hidden, w, s);
   k_->bias_gelu(s.hidden, layer.self_bias.data(), rows, w);
-  dense(rows, w, w, s.hidden, w, layer.out_weight.data(), 1.0f, h_.get() + row0 * w, w);
+  dense(rows, w, w, s.hidden, w, layer.out_weight.data(), layer.out_weight_bf16, 1.0f, h_.get() + row0 * w, w, s);
 }
 
 void GnnInference::finish_tile(const float* pending_bias, std::size_t next, std::size_t row0, std::size_t rows,
@@ -460,7 +492,7 @@ void GnnInference::finish_tile(const float* pending_bias, std::size_t next, std:
   // Decoder: q = D2 gelu(D1 h + d1) + d2, out = q std + mean.
   k_->add_bias(h, pending_bias, rows, w);
   const int dw = decoder_width_;
-  dense(rows, dw, w, h, w, decoder1_weight_.data(), 0.0f, s.hidden, dw);
+  dense(rows, dw, w, h, w, decoder1_weight_.data(), decoder1_bf16_, 0.0f, s.hidden, dw, s);
   k_->bias_gelu(s.hidden, decoder1_bias_.data(), rows, dw);
   k_->decoder_head(s.hidden, rows, dw, decoder2_weight_.data(), decoder2_bias_, normalisation_.output_std,
                    normalisation_.output_mean, out + row0);

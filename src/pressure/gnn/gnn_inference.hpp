@@ -18,14 +18,28 @@
 //
 // No allocation once warm: buffers grow only when a graph has more nodes than capacity() (or more
 // threads run than before); allocations() counts those growths.
+//
+// Precision (GnnPrecision): float32 throughout, or the dense layers of width-multiple-of-16
+// outputs (the encoder's second layer, the message-passing layers; not the decoder's narrow ones)
+// with bfloat16 operands and float sums (bf16_dense.hpp: AVX512_BF16 where the CPU has it, with
+// the AVX-512 kernels; the same bits by plain code otherwise, much slower). Every other step stays
+// in float32.
 #include <cstddef>
 #include <memory>
 #include <vector>
 
+#include <string>
+
+#include "pressure/gnn/bf16_dense.hpp"
 #include "pressure/gnn/gnn_graph.hpp"
 #include "pressure/gnn/gnn_model.hpp"
 
 namespace isph {
+
+enum class GnnPrecision { fp32, bf16 };
+const char* to_string(GnnPrecision p);
+const char* gnn_precision_names();                         // for messages
+bool parse_gnn_precision(const std::string& name, GnnPrecision& out);  // false if unknown
 
 // Which compiled variant of the per-node kernels runs (not the sgemm's).
 enum class GnnKernels { generic, avx2, avx512 };
@@ -41,7 +55,8 @@ class GnnInference {
 
   // Copies and packs the weights; throws std::invalid_argument where check_gnn_model does, or
   // where the CPU cannot run `kernels`.
-  explicit GnnInference(const GnnModel& model, GnnKernels kernels = best_gnn_kernels());
+  explicit GnnInference(const GnnModel& model, GnnKernels kernels = best_gnn_kernels(),
+                        GnnPrecision precision = GnnPrecision::fp32);
 
   // inputs: graph.nodes x kGnnInputs row-major raw (unstandardised) values, in the order of
   // kGnnInputNames; out: graph.nodes raw outputs (p - p_s). The graph must be a valid CSR of
@@ -55,6 +70,10 @@ class GnnInference {
   std::size_t capacity() const { return capacity_; }        // nodes the buffers hold now
   std::size_t allocations() const { return allocations_; }  // how many times the buffers grew
   GnnKernels kernels() const { return kernels_; }
+  GnnPrecision precision() const { return precision_; }
+  // Whether the bfloat16 products run on AVX512_BF16 (precision bf16 with the AVX-512 kernels on
+  // a CPU that has it) rather than in plain code.
+  bool bf16_hardware() const { return bf16_hardware_; }
   const GnnArchitecture& architecture() const { return arch_; }
 
   struct KernelSet;  // the per-node kernels of one instruction set (gnn_inference.cpp)
@@ -73,12 +92,18 @@ class GnnInference {
     std::vector<float> self_bias;       // b_S
     std::vector<float> out_weight;      // C, width x width
     std::vector<float> out_bias;        // b_C
+    Bf16Weights self_neighbour_bf16, out_weight_bf16;  // precision bf16
   };
 
   struct Scratch {
-    float* operand;  // kTileRows x 2 width: [y | M] of a tile
-    float* hidden;   // kTileRows x max(width, decoder width)
+    float* operand;        // kTileRows x 2 width: [y | M] of a tile
+    float* hidden;         // kTileRows x max(width, decoder width)
+    std::uint32_t* pairs;  // kTileRows x width: a bf16 product's operand rounded
   };
+  // C (rows x out) = A (rows x in) W^T + beta C: float32's sgemm, or bf16_dense where `wb` is
+  // packed (precision bf16 and a shape it takes).
+  void dense(std::size_t rows, int out, int in, const float* a, int lda, const float* w, const Bf16Weights& wb,
+             float beta, float* c, int ldc, const Scratch& s) const;
   void ensure_threads(std::size_t threads);
   // Stages on the tile [row0, row0 + rows), with the calling thread's scratch.
   void encode_tile(const float* inputs, std::size_t row0, std::size_t rows, const Scratch& s);
@@ -90,10 +115,13 @@ class GnnInference {
 
   GnnArchitecture arch_;
   GnnKernels kernels_;
+  GnnPrecision precision_;
+  bool bf16_hardware_ = false;
   const KernelSet* k_;
   int width_ = 0, decoder_width_ = 0;
   std::vector<float> encoder1_t_;  // W1 transposed: kGnnInputs x width (vectorises over channels)
   std::vector<float> encoder1_bias_, encoder2_weight_, encoder2_bias_;
+  Bf16Weights encoder2_bf16_, decoder1_bf16_;  // precision bf16, where the shape allows
   std::vector<PackedLayer> layers_;
   std::vector<float> decoder1_weight_, decoder1_bias_, decoder2_weight_;
   float decoder2_bias_ = 0.0f;
@@ -103,8 +131,8 @@ class GnnInference {
   std::size_t capacity_ = 0, allocations_ = 0, threads_ = 0;
   Buffer h_;        // capacity x width: the node embedding (residual stream)
   Buffer y_[2];     // capacity x width each: LayerNorm outputs, layer l reads y_[l % 2]
-  Buffer scratch_;  // threads x (operand_floats_ + hidden_floats_)
-  std::size_t operand_floats_ = 0, hidden_floats_ = 0;
+  Buffer scratch_;  // threads x (operand_floats_ + hidden_floats_ + pairs_words_)
+  std::size_t operand_floats_ = 0, hidden_floats_ = 0, pairs_words_ = 0;
 };
 
 }  // namespace isph

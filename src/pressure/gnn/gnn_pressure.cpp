@@ -6,10 +6,10 @@
 
 namespace isph {
 
-GnnPressure::GnnPressure(const std::string& model_path, double dx)
+GnnPressure::GnnPressure(const std::string& model_path, double dx, GnnPrecision precision)
     : record_(read_model_file(model_path)),
       r0_(record_.model.arch.r0_over_dx * dx),
-      engine_(record_.model) {}
+      engine_(record_.model, best_gnn_kernels(), precision) {}
 
 void GnnPressure::predict(Particles& P, const double* u_star, const double* v_star, const std::vector<double>& gamma) {
   const std::size_t nf = P.n_fluid;

@@ -17,7 +17,7 @@ class GnnPressure {
  public:
   // Reads the model file (ModelFileError naming the file and the problem). `dx` is the run's
   // particle spacing: the graph radius is r0/dx of the model times it.
-  GnnPressure(const std::string& model_path, double dx);
+  GnnPressure(const std::string& model_path, double dx, GnnPrecision precision = GnnPrecision::fp32);
 
   // particles.p holds the previous pressure and particles.p_s the hydrostatic reference at r*;
   // u*, v* and gamma (Eq. 9, zero on the free surface) are given per particle. Overwrites the
