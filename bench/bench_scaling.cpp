@@ -7,8 +7,9 @@
 // so that the peak memory is the flume's own. tools/scaling_report.py runs the table.
 //   build/bench/isph_bench_scaling --length L --depth D --pressure P [--warmup W] [--steps S]
 //                                  [--set key=value ...]
-// P: bicgstab_jacobi, bicgstab_ilu0, amg (the PPE with that linear solver) or gnn (the network
-// alone, K = 0, with the solitary-wave family model).
+// P: bicgstab_jacobi, bicgstab_ilu0, amg (the PPE with that linear solver), gnn (the network
+// alone, K = 0, with the solitary-wave family model), gnn_bf16 (the same with its dense layers in
+// bfloat16) or gnn_cycle (the network with the main job's sweeps and coarse correction).
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -72,17 +73,19 @@ int main(int argc, char** argv) {
                                   fmt::format("geometry.tank_height={}", 2.0 * depth),
                                   fmt::format("wave.height={}", 0.28 * depth), "resolution.dx=0.01",
                                   "resolution.max_particles=4000000", "time.end=100"};
-  if (pressure == "gnn" || pressure == "gnn_cycle") {
+  if (pressure == "gnn" || pressure == "gnn_bf16" || pressure == "gnn_cycle") {
     for (const char* s : {"solver.pressure=\"gnn\"", "solver.correction_iterations=0", "solver.gnn_start=0",
                           "solver.model=\"" ISPH_MODELS_DIR "/solitary_wave_s33.h5\""})
       set.push_back(s);
     // The network as the main job runs it: two Jacobi sweeps, the coarse-grid correction, two sweeps.
     if (pressure == "gnn_cycle")
       for (const char* s : {"solver.relaxation_sweeps=4", "solver.coarse_correction=8"}) set.push_back(s);
+    // The network's dense layers in bfloat16 (GnnPrecision::bf16).
+    if (pressure == "gnn_bf16") set.push_back("solver.gnn_precision=\"bf16\"");
   } else if (pressure == "bicgstab_jacobi" || pressure == "bicgstab_ilu0" || pressure == "amg") {
     set.push_back("solver.linear_solver=\"" + pressure + "\"");
   } else {
-    usage("--pressure must be bicgstab_jacobi, bicgstab_ilu0, amg, gnn or gnn_cycle");
+    usage("--pressure must be bicgstab_jacobi, bicgstab_ilu0, amg, gnn, gnn_bf16 or gnn_cycle");
   }
   set.insert(set.end(), overrides.begin(), overrides.end());
   try {

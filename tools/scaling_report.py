@@ -30,11 +30,11 @@ FLUMES = {  # Table 1: label -> (length, depth)
     "400k": (80.0, 0.5),
     "800k": (160.0, 0.5),
 }
-PRESSURES = ["bicgstab_jacobi", "bicgstab_ilu0", "amg", "gnn", "gnn_cycle"]
+PRESSURES = ["bicgstab_jacobi", "bicgstab_ilu0", "amg", "gnn", "gnn_bf16", "gnn_cycle"]
 PPE = ["bicgstab_jacobi", "bicgstab_ilu0", "amg"]
-NETWORKS = ["gnn", "gnn_cycle"]
+NETWORKS = ["gnn", "gnn_bf16", "gnn_cycle"]
 LABELS = {"bicgstab_jacobi": "Jacobi-BiCGSTAB", "bicgstab_ilu0": "ILU(0)-BiCGSTAB", "amg": "AMG-BiCGSTAB",
-          "gnn": "network (K = 0)", "gnn_cycle": "network + cycle (K = 0)"}
+          "gnn": "network (K = 0)", "gnn_bf16": "network in bf16 (K = 0)", "gnn_cycle": "network + cycle (K = 0)"}
 
 
 def pressure_core_s(r):
@@ -92,9 +92,10 @@ def write_table(rows, path):
             core = pressure_core_s(r)
             lines.append(f"| {l} | {r['n_fluid']} | {LABELS[p]} | {it} | {core * 1e3:.1f} | {r['pressure_s'] * 1e3:.1f} | "
                          f"{r['step_s'] * 1e3:.1f} | {r['particle_steps_per_s']:.3g} | {r['bytes_per_particle']:.0f} |")
-    lines += ["", "The pressure stage: the PPE's assembly and solve; for the network its prediction (graph, inputs, "
-              "forward pass, wall pressures), the PPE assembly that gives its input gamma and the wall rows, and the "
-              "two residuals it reports; with the cycle, its sweeps and coarse correction too.", "",
+    lines += ["", "The pressure stage: the PPE's assembly and solve; for the network alone its prediction (graph, "
+              "inputs, forward pass, wall pressures) and the part of the PPE's assembly it needs (its input gamma, "
+              "the wall rows, the floating groups); with the cycle, the whole PPE's assembly, the sweeps, the coarse "
+              "correction and the two residuals it reports.", "",
               "Speed-up of the network (K = 0): the PPE solve's time per step over the network's prediction time per "
               "step (the paper's definition; with the cycle, the prediction and the cycle); and the whole step's.", "",
               "| flume | network | vs Jacobi (solve) | vs ILU(0) (solve) | vs AMG (solve) | whole step vs best PPE |",
@@ -134,7 +135,7 @@ def plot(rows, out_dir):
     fig.savefig(os.path.join(out_dir, "scaling_pressure_time.png"), dpi=120)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    for n, marker in zip(NETWORKS, ("o", "^")):
+    for n, marker in zip(NETWORKS, ("o", "s", "^")):
         for p in PPE:
             pts = []
             for l in FLUMES:
