@@ -14,6 +14,14 @@ struct GnnGraph {
   std::vector<std::uint32_t> column;
   std::vector<float> weight;
   std::size_t edges() const { return column.size(); }
+
+  // build_gnn_graph's work arrays, kept from call to call: the cells' binning, and each thread's
+  // rows before they are joined.
+  struct Scratch {
+    std::vector<std::uint32_t> cell, start, fill, sorted;
+    std::vector<std::vector<std::uint32_t>> column;
+    std::vector<std::vector<float>> weight;
+  } scratch;
 };
 
 // Builds the graph of the n points (x, y) with radius r0. Reuses out's storage.
