@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <bit>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -379,6 +380,39 @@ TEST(Bf16Dense, IsTheFloatSumOfTheRoundedOperandsProductsOnEveryPath) {
         bf16_dense(rows, a.data(), in, packed, beta, fast.data(), out, pairs.data(), true);
         EXPECT_TRUE(same_bits(plain, fast)) << out << " x " << in << ", beta " << beta;
       }
+}
+
+TEST(Bf16Dense, PlainCodeFlushesTinyValuesAsTheInstruction) {
+  // Operands of about 2^-63 and sums of about 2^-126: products below the smallest normal float,
+  // denormal operands and C values, and sums that fall into the denormal range. The instruction
+  // and the plain code must still give the same bits.
+  if (!bf16_hardware_supported()) {
+    std::printf("[ info ] this CPU has no AVX512_BF16: nothing to compare\n");
+    return;
+  }
+  Uniform u(57);
+  const int out = 32, in = 64;
+  const std::size_t rows = 13;
+  std::vector<float> a(rows * in), w(static_cast<std::size_t>(out) * in), c0(rows * out);
+  const auto tiny = [&](double lo_exp, double hi_exp) {
+    const double m = std::ldexp(1.0, static_cast<int>(std::floor(u(lo_exp, hi_exp))));
+    return static_cast<float>((u(0.0, 1.0) < 0.5 ? -1.0 : 1.0) * m * u(1.0, 2.0));
+  };
+  for (float& x : a) x = tiny(-66.0, -60.0);
+  for (float& x : w) x = tiny(-66.0, -60.0);
+  for (float& x : c0) x = tiny(-128.0, -124.0);
+  const Bf16Weights packed = pack_bf16_weights(w.data(), out, in);
+  std::vector<std::uint32_t> pairs(rows * in / 2);
+  std::size_t denormal_products = 0;
+  for (std::size_t r = 0; r < rows; ++r)
+    for (int k = 0; k < in; ++k) denormal_products += std::abs(from_bf16(to_bf16(a[r * in + k])) * from_bf16(to_bf16(w[k]))) < FLT_MIN;
+  ASSERT_GT(denormal_products, 100u);
+  for (const float beta : {0.0f, 1.0f}) {
+    std::vector<float> plain = c0, fast = c0;
+    bf16_dense(rows, a.data(), in, packed, beta, plain.data(), out, pairs.data(), false);
+    bf16_dense(rows, a.data(), in, packed, beta, fast.data(), out, pairs.data(), true);
+    EXPECT_TRUE(same_bits(plain, fast)) << "beta " << beta;
+  }
 }
 
 TEST(Bf16Dense, RoundsAsTheInstruction) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/stopwatch.hpp"
 
@@ -59,8 +60,10 @@ Simulation::Simulation(const CaseConfig& config)
       ppe_(ppe_parameters(config), workspace_),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) {
-    GnnPrecision precision = GnnPrecision::fp32;
-    parse_gnn_precision(config.gnn_precision, precision);  // checked by the case's reader
+    GnnPrecision precision;
+    if (!parse_gnn_precision(config.gnn_precision, precision))  // a case file's is checked when read
+      throw std::invalid_argument("unknown gnn_precision '" + config.gnn_precision + "' (expected " +
+                                  gnn_precision_names() + ")");
     gnn_ = std::make_unique<GnnPressure>(config.model, config.dx, precision);
   }
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();

@@ -22,7 +22,8 @@ float from_bf16(std::uint16_t b) { return std::bit_cast<float>(static_cast<std::
 
 bool bf16_hardware_supported() {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512bf16") && __builtin_cpu_supports("avx512bw");
+  return __builtin_cpu_supports("avx512bf16") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512vl");
 }
 
 bool bf16_dense_shape(int out, int in) { return out > 0 && out <= 64 && out % 16 == 0 && in > 0 && in % 2 == 0; }
@@ -42,8 +43,16 @@ Bf16Weights pack_bf16_weights(const float* w, int out, int in) {
 
 namespace {
 
-// A denormal result made zero, its sign kept (the instruction's flush).
+// A denormal made zero, its sign kept (the instruction's flush of its inputs and results).
 float flush(float x) { return std::fabs(x) < FLT_MIN ? std::copysign(0.0f, x) : x; }
+
+// t + a b rounded once to float and flushed, as the instruction adds a product: a b of two
+// bfloat16 values is exact in double, and so is its sum with a float wherever the two are within
+// 29 binary orders of each other; further apart, the smaller is below half a float unit of the
+// larger, and rounding the double sum to float gives the correctly rounded float sum all the same.
+float add_product(float t, float a, float b) {
+  return flush(static_cast<float>(static_cast<double>(t) + static_cast<double>(a) * static_cast<double>(b)));
+}
 
 __attribute__((optimize("fp-contract=off"))) void plain_dense(std::size_t rows, const float* a, int lda, const Bf16Weights& w, float beta, float* c, int ldc,
                  std::uint32_t* pairs) {
@@ -53,14 +62,13 @@ __attribute__((optimize("fp-contract=off"))) void plain_dense(std::size_t rows, 
       pairs[r * half + q] = std::uint32_t{to_bf16(a[r * lda + 2 * q])} | (std::uint32_t{to_bf16(a[r * lda + 2 * q + 1])} << 16);
   const auto low = [](std::uint32_t v) { return from_bf16(static_cast<std::uint16_t>(v & 0xffffu)); };
   const auto high = [](std::uint32_t v) { return from_bf16(static_cast<std::uint16_t>(v >> 16)); };
-  const auto input = [](float v) { return std::fabs(v) < FLT_MIN ? std::copysign(0.0f, v) : v; };  // denormal: zero
   for (std::size_t r = 0; r < rows; ++r)
     for (int o = 0; o < w.out; ++o) {
-      float t = beta != 0.0f ? c[r * ldc + o] : 0.0f;
+      float t = beta != 0.0f ? flush(c[r * ldc + o]) : 0.0f;
       for (int q = 0; q < half; ++q) {
         const std::uint32_t x = pairs[r * half + q], v = w.packed[static_cast<std::size_t>(q) * w.out + o];
-        t = flush(t + flush(input(high(x)) * input(high(v))));
-        t = flush(t + flush(input(low(x)) * input(low(v))));
+        t = add_product(t, flush(high(x)), flush(high(v)));
+        t = add_product(t, flush(low(x)), flush(low(v)));
       }
       c[r * ldc + o] = t;
     }
@@ -68,16 +76,18 @@ __attribute__((optimize("fp-contract=off"))) void plain_dense(std::size_t rows, 
 
 #define ISPH_BF16_TARGET __attribute__((target("avx512f,avx512bw,avx512vl,avx512bf16")))
 
-// A's rows rounded to bfloat16 pairs, 32 and then 16 floats an instruction.
+// A's rows rounded to bfloat16 pairs, 32 and then 16 floats an instruction, the rest (an even
+// count) a pair at a time.
 ISPH_BF16_TARGET void round_rows(std::size_t rows, const float* a, int lda, int in, std::uint32_t* pairs) {
   for (std::size_t r = 0; r < rows; ++r) {
     const float* ar = a + r * lda;
-    auto* out = reinterpret_cast<std::uint16_t*>(pairs + r * (in / 2));
+    std::uint32_t* out = pairs + r * (in / 2);
     int k = 0;
     for (; k + 32 <= in; k += 32)
-      _mm512_storeu_si512(out + k, (__m512i)_mm512_cvtne2ps_pbh(_mm512_loadu_ps(ar + k + 16), _mm512_loadu_ps(ar + k)));
-    for (; k + 16 <= in; k += 16) _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k), (__m256i)_mm512_cvtneps_pbh(_mm512_loadu_ps(ar + k)));
-    for (; k < in; ++k) out[k] = to_bf16(ar[k]);
+      _mm512_storeu_si512(out + k / 2, (__m512i)_mm512_cvtne2ps_pbh(_mm512_loadu_ps(ar + k + 16), _mm512_loadu_ps(ar + k)));
+    for (; k + 16 <= in; k += 16)
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k / 2), (__m256i)_mm512_cvtneps_pbh(_mm512_loadu_ps(ar + k)));
+    for (; k < in; k += 2) out[k / 2] = std::uint32_t{to_bf16(ar[k])} | (std::uint32_t{to_bf16(ar[k + 1])} << 16);
   }
 }
 

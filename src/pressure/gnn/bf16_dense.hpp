@@ -8,8 +8,9 @@
 // Where the CPU lacks AVX512_BF16 the same operations run in plain code in the instruction's
 // order and with its rounding, so both give the same bits: per output, for each pair of input
 // columns (2p, 2p + 1), the odd column's product is added first and then the even one's, each
-// addition rounded to float; bfloat16 inputs that are denormal count as zero, and denormal
-// products and sums become zero (measured on this project's machine, bf16_dense's test).
+// product exactly and each sum rounded once to float; denormal inputs (the operands and the C
+// that beta = 1 adds to) count as zero, and denormal sums become zero (measured on this
+// project's machine; bf16_dense's tests compare the two on ordinary and on tiny values).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -19,9 +19,10 @@
 // No allocation once warm: buffers grow only when a graph has more nodes than capacity() (or more
 // threads run than before); allocations() counts those growths.
 //
-// Precision (GnnPrecision): float32 throughout, or the dense layers of width-multiple-of-16
-// outputs (the encoder's second layer, the message-passing layers; not the decoder's narrow ones)
-// with bfloat16 operands and float sums (bf16_dense.hpp: AVX512_BF16 where the CPU has it, with
+// Precision (GnnPrecision): float32 throughout, or the dense layers whose outputs are a multiple
+// of 16 wide, up to 64 (at the default widths the encoder's second layer and the message-passing
+// layers; the decoder's 8-wide layer and its head stay float32), with bfloat16 operands and float
+// sums (bf16_dense.hpp: AVX512_BF16 where the CPU has it, with
 // the AVX-512 kernels; the same bits by plain code otherwise, much slower). Every other step stays
 // in float32.
 #include <cstddef>
