@@ -282,7 +282,7 @@ class Run {
     j["pressure_mode"] = to_string(config_.pressure);
     if (config_.uses_gnn()) {
       j["model"] = config_.model;
-      j["gnn_precision"] = config_.gnn_precision;
+      j["gnn_precision"] = to_string(config_.gnn_precision);
     }
     if (config_.departs_from_ppe()) {
       j["gnn_start"] = config_.gnn_start_time();
@@ -291,7 +291,7 @@ class Run {
       j["coarse_correction"] = config_.coarse_correction;
     }
     if (config_.pressure == PressureMode::hybrid) j["guard_residual"] = config_.guard_residual;
-    if (config_.pressure == PressureMode::gnn) j["gnn_residuals"] = !config_.network_alone();
+    if (config_.pressure == PressureMode::gnn) j["gnn_residuals"] = !config_.assembles_network_inputs_only();
     j["gnn_steps"] = stats_.gnn_steps;
     j["ppe_steps"] = stats_.ppe_steps;
     j["guard_fallbacks"] = stats_.guard_fallbacks;

@@ -16,7 +16,6 @@
 #include "cases/case_schema.hpp"
 #include "cases/scene_builder.hpp"
 #include "geometry/solids.hpp"
-#include "pressure/gnn/gnn_inference.hpp"
 #include "pressure/ppe_solver.hpp"
 
 namespace isph {
@@ -125,7 +124,11 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.relaxation_sweeps", c.relaxation_sweeps);
   get(r, root, "solver.coarse_correction", c.coarse_correction);
   get(r, root, "solver.gnn_residuals", c.gnn_residuals);
-  get(r, root, "solver.gnn_precision", c.gnn_precision);
+  std::string precision = to_string(c.gnn_precision);
+  get(r, root, "solver.gnn_precision", precision);
+  if (!parse_gnn_precision(precision, c.gnn_precision))
+    r.fail("solver.gnn_precision", r.where(root, "solver.gnn_precision"),
+           fmt::format("unknown precision '{}' (expected {})", precision, gnn_precision_names()));
   get(r, root, "solver.linear_solver", c.linear_solver);
   get(r, root, "solver.amg_setup_interval", c.amg_setup_interval);
   get(r, root, "solver.tolerance", c.tolerance);
@@ -217,9 +220,6 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
            "must be 0 (none) or a cell size of at least 2 (in units of dx)");
   else if (c.coarse_correction > 0.0 && !corrects)
     wrong_mode("solver.coarse_correction");
-  if (GnnPrecision precision; !parse_gnn_precision(c.gnn_precision, precision))
-    r.fail("solver.gnn_precision", r.where(root, "solver.gnn_precision"),
-           fmt::format("unknown precision '{}' (expected {})", c.gnn_precision, gnn_precision_names()));
   if (c.gnn_residuals && c.pressure != PressureMode::gnn)
     r.fail("solver.gnn_residuals", r.where(root, "solver.gnn_residuals"),
            fmt::format("applies to pressure = \"gnn\" (the other modes report the residuals anyway), not to pressure = \"{}\"",

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "pressure/gnn/gnn_precision.hpp"
+
 namespace isph {
 
 class CaseError : public std::runtime_error {
@@ -120,7 +122,7 @@ struct CaseConfig {
   bool gnn_residuals = false;
   // The network's inference precision: "fp32", or "bf16" (the dense layers' products in
   // bfloat16 with float sums, GnnPrecision; twice the multiply-adds a cycle on AVX512_BF16).
-  std::string gnn_precision = "fp32";
+  GnnPrecision gnn_precision = GnnPrecision::fp32;
   std::string linear_solver = "bicgstab_ilu0";  // or "bicgstab_jacobi", "amg"
   int amg_setup_interval = 10;  // amg: PPE solves between two builds of the multigrid hierarchy
   double tolerance = 1e-6;
@@ -178,8 +180,9 @@ struct CaseConfig {
     if (correction_iterations >= 0) return correction_iterations;
     return pressure == PressureMode::hybrid ? kHybridCorrectionIterations : 0;
   }
-  // Whether the network's steps need only the network's inputs of the PPE (see gnn_residuals).
-  bool network_alone() const {
+  // Whether the network's steps assemble only the network's inputs of the PPE: gnn with nothing
+  // after the prediction and without gnn_residuals.
+  bool assembles_network_inputs_only() const {
     return pressure == PressureMode::gnn && correction_iterations_used() == 0 && relaxation_sweeps == 0 &&
            coarse_correction == 0.0 && !gnn_residuals;
   }

@@ -27,7 +27,6 @@ std::uint8_t anchor_state(const double* val, std::uint32_t n, std::uint32_t d) {
 
 void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
   contents_ = contents;
-  const bool whole_rows = contents == PpeContents::whole;
   const Particles& P = in.particles;
   const NeighbourList& list = in.pairs.neighbours;
   const PairGeometry& pg = in.pairs;
@@ -80,7 +79,7 @@ void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
     std::uint32_t len = 1;
-    if (unknown_[i] && (whole_rows || i >= nf))
+    if (unknown_[i] && row_stored(i, nf))
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
         if (unknown_[list.index[k]]) ++len;
     a_.row_start[r + 1] = len;
@@ -88,7 +87,7 @@ void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
   a_.row_start[0] = 0;
   for (std::size_t r = 0; r < rows; ++r) a_.row_start[r + 1] += a_.row_start[r];
   const std::size_t nnz = a_.row_start[rows];
-  if (!whole_rows && a_.col.capacity() > 2 * nnz) {  // the whole system's storage, no longer needed
+  if (!whole() && a_.col.capacity() > 2 * nnz) {  // the whole system's storage, no longer needed
     std::vector<std::uint32_t>().swap(a_.col);
     std::vector<double>().swap(a_.val);
   }
@@ -107,7 +106,7 @@ void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
 #pragma omp for schedule(static)
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
-    const bool kept = whole_rows || i >= nf || !unknown_[i];
+    const bool kept = row_stored(i, nf);
     if (!kept && row_col.size() < list.count(i) + 1) {
       row_col.resize(list.count(i) + 1);
       row_val.resize(list.count(i) + 1);
@@ -218,7 +217,6 @@ void PpeSystem::pin_floating_groups(const NeighbourList& list, std::size_t nf) {
   // pass over the rows on all threads: which rows a level reaches does not depend on the order
   // they are taken in. A fluid row of the network's inputs, not kept, has its columns read from
   // the pairs: its unknown neighbours' rows.
-  const bool whole_rows = whole();
   const std::size_t rows = a_.rows;
   for (int level = 0;; ++level) {
     const std::uint8_t frontier = kLevel[level & 1], next = kLevel[(level + 1) & 1];
@@ -234,7 +232,7 @@ void PpeSystem::pin_floating_groups(const NeighbourList& list, std::size_t nf) {
         }
       };
       const std::size_t i = particle_of_[r];
-      if (whole_rows || i >= nf || !unknown_[i]) {
+      if (row_stored(i, nf)) {
         for (std::uint32_t k = a_.row_start[r]; k < a_.row_start[r + 1]; ++k) reach(a_.col[k]);
       } else {
         for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)

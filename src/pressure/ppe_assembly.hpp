@@ -123,6 +123,9 @@ class PpeSystem {
   std::vector<double> prescribed_;  // the pressure of the particles without a row; empty: all 0
   std::vector<std::uint32_t> floating_;
   std::vector<std::uint8_t> reached_;  // by row, pin_floating_groups's search
+  // Whether particle i's row is stored with all its entries: every row of the whole system; of
+  // the network's inputs, the wall and placeholder rows (a fluid row keeps its diagonal alone).
+  bool row_stored(std::size_t i, std::size_t n_fluid) const { return whole() || i >= n_fluid || !unknown_[i]; }
   // Finds the floating groups from the rows marked anchored in reached_, and pins their fluid rows.
   void pin_floating_groups(const NeighbourList& list, std::size_t n_fluid);
 };

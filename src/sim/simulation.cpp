@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "core/stopwatch.hpp"
 
@@ -59,13 +58,7 @@ Simulation::Simulation(const CaseConfig& config)
       viscosity_(viscosity_parameters(config)),
       ppe_(ppe_parameters(config), workspace_),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
-  if (config.uses_gnn()) {
-    GnnPrecision precision;
-    if (!parse_gnn_precision(config.gnn_precision, precision))  // a case file's is checked when read
-      throw std::invalid_argument("unknown gnn_precision '" + config.gnn_precision + "' (expected " +
-                                  gnn_precision_names() + ")");
-    gnn_ = std::make_unique<GnnPressure>(config.model, config.dx, precision);
-  }
+  if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx, config.gnn_precision);
   if (config.departs_from_ppe()) gnn_start_ = config.gnn_start_time();
   if (config.wall_normal_velocity > 0.0) scene_.wall_normals(wall_normal_x_, wall_normal_y_);
   place_walls(0.0);
@@ -230,7 +223,7 @@ StepReport Simulation::step() {
     }
     // The network alone needs gamma, the prescribed particles, the wall rows and the floating
     // groups of the PPE, not the system itself (PpeContents).
-    const bool inputs_only = config_.network_alone() && departs_this_step();
+    const bool inputs_only = config_.assembles_network_inputs_only() && departs_this_step();
     timings_.assembly += ppe_.assemble(in, inputs_only ? PpeContents::network_inputs : PpeContents::whole);
   }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record

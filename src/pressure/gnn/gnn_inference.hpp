@@ -29,18 +29,12 @@
 #include <memory>
 #include <vector>
 
-#include <string>
-
 #include "pressure/gnn/bf16_dense.hpp"
 #include "pressure/gnn/gnn_graph.hpp"
 #include "pressure/gnn/gnn_model.hpp"
+#include "pressure/gnn/gnn_precision.hpp"
 
 namespace isph {
-
-enum class GnnPrecision { fp32, bf16 };
-const char* to_string(GnnPrecision p);
-const char* gnn_precision_names();                         // for messages
-bool parse_gnn_precision(const std::string& name, GnnPrecision& out);  // false if unknown
 
 // Which compiled variant of the per-node kernels runs (not the sgemm's).
 enum class GnnKernels { generic, avx2, avx512 };
