@@ -52,6 +52,8 @@ add_test(NAME cli_generalisation COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ge
 set_tests_properties(cli_generalisation PROPERTIES TIMEOUT 600)
 add_test(NAME cli_generate_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_generate_train.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases ${CMAKE_SOURCE_DIR}/tools)
 set_tests_properties(cli_generate_train PROPERTIES TIMEOUT 600 COST 24)
+add_test(NAME cli_train_several COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_several.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases)
+set_tests_properties(cli_train_several PROPERTIES TIMEOUT 600)
 add_test(NAME cli_validation_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_validation_report.sh ${CMAKE_SOURCE_DIR}/tools $<TARGET_FILE:isph>)
 # The longest test: started first, beside the others (the others' costs: test_costs.cmake).
 set_tests_properties(cli_validation_report PROPERTIES TIMEOUT 900 COST 10000)

@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 #include <fstream>
 
 #include "cases/case_config.hpp"
+#include "dataset/dataset_file.hpp"
 #include "dataset/sweep_spec.hpp"
 #include "dataset/trajectory.hpp"
 #include "io/hdf5_file.hpp"
@@ -158,4 +160,60 @@ TEST(Hdf5File, MissingAndForeignFilesAreNamed) {
     EXPECT_NE(std::string(e.what()).find("not an HDF5 file"), std::string::npos);
   }
   EXPECT_THROW(isph::open_hdf5_file((kDir / "missing.h5").string()), isph::Hdf5Error);
+}
+
+namespace {
+
+// Count, mean and population standard deviation of a sample, as a dataset's metadata holds them.
+isph::MomentSummary moments_of(const std::vector<double>& v) {
+  double sum = 0.0, sum2 = 0.0;
+  for (double x : v) sum += x;
+  const double mean = sum / static_cast<double>(v.size());
+  for (double x : v) sum2 += (x - mean) * (x - mean);
+  return {static_cast<double>(v.size()), mean, std::sqrt(sum2 / static_cast<double>(v.size()))};
+}
+
+isph::DatasetInfo info_of(const std::vector<double>& input, const std::vector<double>& output) {
+  isph::DatasetInfo info;
+  const isph::MomentSummary in = moments_of(input), out = moments_of(output);
+  for (int k = 0; k < isph::kGnnInputs; ++k) {
+    info.input_moments[k] = in;
+    info.normalisation.input_mean[k] = static_cast<float>(in.mean), info.normalisation.input_std[k] = static_cast<float>(in.std);
+  }
+  info.output_moments = out, info.increment_moments = out;
+  info.normalisation.output_mean = static_cast<float>(out.mean), info.normalisation.output_std = static_cast<float>(out.std);
+  info.increment_mean = static_cast<float>(out.mean), info.increment_std = static_cast<float>(out.std);
+  return info;
+}
+
+}  // namespace
+
+// Several datasets trained on together are standardised with the statistics of their union: two
+// samples of different sizes, means and spreads (a sloshing-like 100 Pa and a dam-break-like
+// 2 kPa), pooled from their summaries, give the mean and standard deviation of the two samples
+// concatenated; one dataset keeps its own normalisation.
+TEST(DatasetNormalisation, PooledOverDatasetsIsThatOfTheirUnion) {
+  std::vector<double> a_in, a_out, b_in, b_out;
+  for (int i = 0; i < 300; ++i) a_in.push_back(0.1 * std::sin(0.37 * i)), a_out.push_back(30.0 + 110.0 * std::cos(0.11 * i));
+  for (int i = 0; i < 1100; ++i) b_in.push_back(1.5 + 0.8 * std::sin(0.23 * i)), b_out.push_back(900.0 + 2000.0 * std::sin(0.07 * i));
+  const isph::DatasetInfo a = info_of(a_in, a_out), b = info_of(b_in, b_out);
+  std::vector<double> in = a_in, out = a_out;
+  in.insert(in.end(), b_in.begin(), b_in.end()), out.insert(out.end(), b_out.begin(), b_out.end());
+  const isph::MomentSummary whole_in = moments_of(in), whole_out = moments_of(out);
+  for (bool increment : {false, true}) {
+    isph::GnnArchitecture arch;
+    arch.predict_increment = increment;
+    const isph::GnnNormalisation z = isph::training_normalisation(std::vector<isph::DatasetInfo>{a, b}, arch);
+    for (int k = 0; k < isph::kGnnInputs; ++k) {
+      EXPECT_NEAR(z.input_mean[k], whole_in.mean, 1e-6 * std::abs(whole_in.mean));
+      EXPECT_NEAR(z.input_std[k], whole_in.std, 1e-6 * whole_in.std);
+    }
+    EXPECT_NEAR(z.output_mean, whole_out.mean, 1e-6 * std::abs(whole_out.mean));
+    EXPECT_NEAR(z.output_std, whole_out.std, 1e-6 * whole_out.std);
+    const isph::GnnNormalisation one = isph::training_normalisation(std::vector<isph::DatasetInfo>{a}, arch);
+    const isph::GnnNormalisation own = isph::training_normalisation(a, arch);
+    EXPECT_EQ(one.output_mean, own.output_mean);
+    EXPECT_EQ(one.output_std, own.output_std);
+    for (int k = 0; k < isph::kGnnInputs; ++k) EXPECT_EQ(one.input_std[k], own.input_std[k]);
+  }
 }

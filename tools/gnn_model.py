@@ -135,7 +135,11 @@ def main():
         raw = np.column_stack([u[:, 0], u[:, 1], g["gamma"][fr, :n], g["p_previous_dynamic"][fr, :n]]).astype(np.float32)
         target = g["p_dynamic"][fr, :n].astype(np.float64)
         interior = g["free_surface"][fr, :n] == 0
-    edges, weights = graph(xy, record["r0_over_dx"] * record["dx"], record["normalised"])
+    # The graph radius is given in dx: the dataset's, which a model trained on several spacings
+    # (dx 0 in its file) takes from the case it runs in.
+    with open(f"{args.data}/metadata.json") as fh:
+        dx = float(json.load(fh)["dx"])
+    edges, weights = graph(xy, record["r0_over_dx"] * dx, record["normalised"])
     with torch.no_grad():
         p = module(torch.from_numpy(raw), edges, weights).numpy().astype(np.float64)
     err = np.linalg.norm((p - target)[interior]) / max(np.linalg.norm(target[interior]), 1e-300)

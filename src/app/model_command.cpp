@@ -32,10 +32,11 @@ void print_json_block(const char* title, const std::string& text) {
   }
 }
 
-// Loads the model and checks it fits the dataset's spacing (runtime_error naming both otherwise).
+// Loads the model and checks it fits the dataset's spacing (runtime_error naming both otherwise); a
+// model trained on several spacings (dx 0) fits every dataset.
 ModelRecord read_model_for(const std::string& model, const DatasetInfo& info) {
   ModelRecord r = read_model_file(model);
-  if (std::abs(info.dx - r.dx) > 1e-9 * r.dx)
+  if (r.dx > 0.0 && std::abs(info.dx - r.dx) > 1e-9 * r.dx)
     throw std::runtime_error(fmt::format("{}: the model was trained at dx = {:g} m, the dataset has dx = {:g} m", model, r.dx, info.dx));
   return r;
 }
@@ -43,9 +44,11 @@ ModelRecord read_model_for(const std::string& model, const DatasetInfo& info) {
 // The network's p - p_s on one frame of a trajectory: its inputs and graph as the solver builds
 // them, through the inference engine. The buffers are reused from call to call.
 struct FramePredictor {
-  explicit FramePredictor(const ModelRecord& r, GnnPrecision precision = GnnPrecision::fp32)
-      : record(r), engine(r.model, best_gnn_kernels(), precision) {}
+  // dx: the dataset's spacing, which the graph radius r0 is given in.
+  FramePredictor(const ModelRecord& r, double dx, GnnPrecision precision = GnnPrecision::fp32)
+      : record(r), dx(dx), engine(r.model, best_gnn_kernels(), precision) {}
   const ModelRecord& record;
+  double dx;
   GnnInference engine;
   std::vector<float> inputs, out;
   GnnGraph graph;
@@ -58,7 +61,7 @@ struct FramePredictor {
       std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
     }
     const GnnArchitecture& a = record.model.arch;
-    build_gnn_graph(t.position.data() + t.at(frame, 0) * 2, n, a.r0_over_dx * record.dx, a.normalised_aggregation, graph);
+    build_gnn_graph(t.position.data() + t.at(frame, 0) * 2, n, a.r0_over_dx * dx, a.normalised_aggregation, graph);
     engine.run(inputs.data(), graph, out.data());
     return out;
   }
@@ -80,8 +83,13 @@ int model_info_command(const std::string& path) {
   fmt::print("architecture: encoder {} -> {} -> {}; {} message-passing layers of width {} (LayerNorm, aggregation, GELU, residual); "
              "decoder {} -> {} -> 1; GELU (tanh form); {} parameters\n",
              kGnnInputs, a.width, a.width, a.layers, a.width, a.width, a.decoder_width, parameter_count(r.model));
-  fmt::print("graph: r0 = {:g} dx = {:g} m (dx = {:g} m), edge weight r0/r - 1, aggregation {}\n", a.r0_over_dx, a.r0_over_dx * r.dx, r.dx,
-             a.normalised_aggregation ? "normalised by sum_j w_ij (Eq. 15)" : "not normalised");
+  const char* aggregation = a.normalised_aggregation ? "normalised by sum_j w_ij (Eq. 15)" : "not normalised";
+  if (r.dx > 0.0)
+    fmt::print("graph: r0 = {:g} dx = {:g} m (dx = {:g} m), edge weight r0/r - 1, aggregation {}\n", a.r0_over_dx, a.r0_over_dx * r.dx, r.dx,
+               aggregation);
+  else
+    fmt::print("graph: r0 = {:g} dx (trained on several spacings: dx of the case), edge weight r0/r - 1, aggregation {}\n", a.r0_over_dx,
+               aggregation);
   fmt::print("inputs (mean, std):\n");
   for (int k = 0; k < kGnnInputs; ++k) fmt::print("  {}: {:.6g}, {:.6g}\n", kGnnInputNames[k], z.input_mean[k], z.input_std[k]);
   if (a.predict_increment)
@@ -98,8 +106,10 @@ int model_info_command(const std::string& path) {
 int model_predict_command(const ModelPredictOptions& o) {
   ModelRecord r;
   Trajectory t;
+  DatasetInfo info;
   try {
-    r = read_model_for(o.model, read_dataset_info(o.data_dir));
+    info = read_dataset_info(o.data_dir);
+    r = read_model_for(o.model, info);
     const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
     t = read_trajectory(f.open_group(o.trajectory));
     if (o.frame < 0 || static_cast<std::size_t>(o.frame) >= t.frames)
@@ -109,7 +119,7 @@ int model_predict_command(const ModelPredictOptions& o) {
     return 2;
   }
   const std::size_t n = t.n_fluid, f = static_cast<std::size_t>(o.frame);
-  FramePredictor predictor(r);
+  FramePredictor predictor(r, info.dx);
   const std::vector<float>& out = predictor.run(t, f);
   double e2 = 0, r2 = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -145,7 +155,7 @@ int model_evaluate_command(const ModelEvaluateOptions& o) {
       throw std::runtime_error(fmt::format("--precision must be {} (got {})", gnn_precision_names(), o.precision));
     const std::vector<std::string>& groups = o.split == "train" ? info.train_groups : info.test_groups;
     const Hdf5Location f = open_hdf5_file((std::filesystem::path(o.data_dir) / (o.split + ".h5")).string());
-    FramePredictor predictor(r, precision);
+    FramePredictor predictor(r, info.dx, precision);
     double e2 = 0, r2 = 0, q2 = 0;
     std::size_t frames = 0;
     for (const std::string& g : groups) {

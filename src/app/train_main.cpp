@@ -9,7 +9,9 @@ int main(int argc, char** argv) {
   CLI::App app{"isph train: train the GNN pressure model on a generated dataset"};
   app.name("isph train");
   isph::learn::TrainOptions train;
-  app.add_option("--data", train.data_dir, "Dataset directory (isph generate)")->required();
+  app.add_option("--data", train.data_dirs, "Dataset directory (isph generate); give several to train on them together")
+      ->required()
+      ->take_all();
   app.add_option("--out", train.out, "Model file to write (.h5)")->required();
   app.add_option("--epochs", train.epochs, "Epochs (default 40)");
   app.add_flag("--resume", train.resume, "Continue from MODEL.checkpoint");

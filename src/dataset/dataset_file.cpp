@@ -144,6 +144,41 @@ GnnNormalisation training_normalisation(const DatasetInfo& info, const GnnArchit
   return z;
 }
 
+namespace {
+
+MomentSummary pooled(const std::vector<MomentSummary>& parts) {
+  MomentSummary p;
+  p.count = 0.0;
+  double sum = 0.0;
+  for (const auto& m : parts) p.count += m.count, sum += m.count * m.mean;
+  if (p.count <= 0.0) throw std::runtime_error("the datasets' statistics have no counts to pool");
+  p.mean = sum / p.count;
+  double var = 0.0;
+  for (const auto& m : parts) var += m.count * (m.std * m.std + (m.mean - p.mean) * (m.mean - p.mean));
+  p.std = std::sqrt(var / p.count);
+  return p;
+}
+
+}  // namespace
+
+GnnNormalisation training_normalisation(const std::vector<DatasetInfo>& infos, const GnnArchitecture& arch) {
+  if (infos.empty()) throw std::invalid_argument("no dataset to take the normalisation from");
+  if (infos.size() == 1) return training_normalisation(infos.front(), arch);
+  GnnNormalisation z;
+  auto gather = [&](auto&& pick) {
+    std::vector<MomentSummary> parts;
+    for (const auto& info : infos) parts.push_back(pick(info));
+    return pooled(parts);
+  };
+  for (int k = 0; k < kGnnInputs; ++k) {
+    const MomentSummary m = gather([k](const DatasetInfo& i) { return i.input_moments[k]; });
+    z.input_mean[k] = static_cast<float>(m.mean), z.input_std[k] = std::max(static_cast<float>(m.std), 1e-12f);
+  }
+  const MomentSummary out = gather([&](const DatasetInfo& i) { return arch.predict_increment ? i.increment_moments : i.output_moments; });
+  z.output_mean = static_cast<float>(out.mean), z.output_std = std::max(static_cast<float>(out.std), 1e-12f);
+  return z;
+}
+
 DatasetInfo read_dataset_info(const fs::path& dir) {
   if (!dataset_complete(dir))
     throw std::runtime_error(dir.string() + ": not a finished dataset (train.h5, test.h5 and metadata.json are needed; run isph generate)");
@@ -167,17 +202,24 @@ DatasetInfo read_dataset_info(const fs::path& dir) {
                                  m.at("scheme").get<std::string>(), info.dx, m.at("seed").get<std::uint64_t>(),
                                  m["trajectories"]["train"].size(), m["trajectories"]["test"].size(), m.at("frames").get<int>());
   const auto& n = m.at("normalisation");
+  auto moments = [&](const char* key) {
+    const auto& q = n.at(key);
+    return MomentSummary{q.value("count", 0.0), q.at("mean").get<double>(), q.at("std").get<double>()};
+  };
   int k = 0;
   for (const char* name : kGnnInputNames) {
     const char* key = std::string(name) == "p_previous_dynamic" ? "p_previous_dynamic" : name;
     info.normalisation.input_mean[k] = n.at(key).at("mean").get<float>();
     info.normalisation.input_std[k] = std::max(n.at(key).at("std").get<float>(), 1e-12f);
+    info.input_moments[k] = moments(key);
     ++k;
   }
   info.normalisation.output_mean = n.at("p_dynamic").at("mean").get<float>();
   info.normalisation.output_std = std::max(n.at("p_dynamic").at("std").get<float>(), 1e-12f);
   info.increment_mean = n.at("p_dynamic_increment").at("mean").get<float>();
   info.increment_std = std::max(n.at("p_dynamic_increment").at("std").get<float>(), 1e-12f);
+  info.output_moments = moments("p_dynamic");
+  info.increment_moments = moments("p_dynamic_increment");
   for (const auto& t : m["trajectories"]["train"]) info.train_groups.push_back(t.at("group"));
   for (const auto& t : m["trajectories"]["test"]) info.test_groups.push_back(t.at("group"));
   return info;

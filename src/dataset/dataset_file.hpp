@@ -44,17 +44,29 @@ std::filesystem::path diverged_marker(const std::filesystem::path& dir, const Sw
 // DIR/metadata.json.
 void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases, const std::filesystem::path& dir, bool quiet);
 
+// Count, mean and standard deviation of one quantity over a dataset's training split, as
+// metadata.json holds them: what the statistics of several datasets pooled together need.
+struct MomentSummary {
+  double count = 0.0, mean = 0.0, std = 1.0;
+};
+
 struct DatasetInfo {
   std::filesystem::path dir;
   double dx = 0.0, dt = 0.0, frame_interval = 0.0;
   std::string description;  // base case and spec, for the model's record
   GnnNormalisation normalisation;    // output: of p - p_s
   float increment_mean = 0.0f, increment_std = 1.0f;  // of p - p_previous over a step (increment target)
+  std::array<MomentSummary, kGnnInputs> input_moments;  // the same statistics in double, with their counts
+  MomentSummary output_moments, increment_moments;
   std::vector<std::string> train_groups, test_groups;
 };
 // Reads DIR/metadata.json; a missing or unfinished dataset throws std::runtime_error naming it.
 DatasetInfo read_dataset_info(const std::filesystem::path& dir);
 // The normalisation a network of `arch` trains with: the output statistics are those of its target.
 GnnNormalisation training_normalisation(const DatasetInfo& info, const GnnArchitecture& arch);
+// The same over several datasets trained on together: each statistic pooled over their training
+// splits (count-weighted mean; variance the counts' mean of each variance plus the spread of the
+// means). One dataset gives that dataset's own normalisation, to the bit.
+GnnNormalisation training_normalisation(const std::vector<DatasetInfo>& infos, const GnnArchitecture& arch);
 
 }  // namespace isph

@@ -26,6 +26,8 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 
 torch::Tensor weighted_loss(const torch::Tensor& prediction, const FrameSample& s) {
+  if (s.loss_scale.defined())
+    return (s.loss_weight * s.loss_scale * (prediction - s.target).square()).sum() / s.loss_weight.sum().clamp_min(1e-12);
   return (s.loss_weight * (prediction - s.target).square()).sum() / s.loss_weight.sum().clamp_min(1e-12);
 }
 
@@ -34,14 +36,16 @@ struct Errors {
   double rel_l2 = 0.0;          // ||p^ - p|| / ||p|| off the free surface, p = p - p_s [Pa]
   double persistence_rel_l2 = 0.0;  // the same for p^ = the previous step's p - p_s
   std::array<double, 4> rel_l2_by_quarter{}, persistence_by_quarter{};  // by frame range within the trajectories
+  std::vector<double> rel_l2_by_dataset, persistence_by_dataset;         // by dataset, where several are trained on
 };
 
-Errors evaluate(GnnNetwork& net, const std::vector<FrameSample>& frames, const GnnNormalisation& z) {
+Errors evaluate(GnnNetwork& net, const std::vector<FrameSample>& frames, const GnnNormalisation& z, std::size_t datasets) {
   torch::NoGradGuard no_grad;
   net->eval();
   Errors e;
   double err2 = 0, ref2 = 0, pers2 = 0;
   std::array<double, 4> qe{}, qr{}, qp{};
+  std::vector<double> de2(datasets), dr2(datasets), dp2(datasets);
   for (const auto& s : frames) {
     const torch::Tensor q = net->forward(s.inputs, s.graph);
     e.loss += weighted_loss(q, s).item<double>();
@@ -53,6 +57,7 @@ Errors evaluate(GnnNetwork& net, const std::vector<FrameSample>& frames, const G
     err2 += de, ref2 += dr, pers2 += dp;
     const int quarter = std::min(3, 4 * s.frame / std::max(s.frames_in_trajectory, 1));
     qe[quarter] += de, qr[quarter] += dr, qp[quarter] += dp;
+    de2[s.dataset] += de, dr2[s.dataset] += dr, dp2[s.dataset] += dp;
   }
   net->train();
   e.loss /= std::max<std::size_t>(frames.size(), 1);
@@ -60,12 +65,20 @@ Errors evaluate(GnnNetwork& net, const std::vector<FrameSample>& frames, const G
   e.rel_l2 = ratio(err2, ref2);
   e.persistence_rel_l2 = ratio(pers2, ref2);
   for (int k = 0; k < 4; ++k) e.rel_l2_by_quarter[k] = ratio(qe[k], qr[k]), e.persistence_by_quarter[k] = ratio(qp[k], qr[k]);
+  if (datasets > 1)
+    for (std::size_t d = 0; d < datasets; ++d)
+      e.rel_l2_by_dataset.push_back(ratio(de2[d], dr2[d])), e.persistence_by_dataset.push_back(ratio(dp2[d], dr2[d]));
   return e;
 }
 
 // What a checkpoint must match to be resumed.
-std::string fingerprint(const TrainOptions& o, const DatasetInfo& info) {
-  return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", read_text_file(info.dir / "metadata.json"), o.epochs, o.arch.width, o.arch.layers, o.arch.decoder_width,
+std::string fingerprint(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
+  std::string metadata;
+  for (std::size_t d = 0; d < infos.size(); ++d) {
+    if (d > 0) metadata += '+';
+    metadata += read_text_file(infos[d].dir / "metadata.json");
+  }
+  return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", metadata, o.epochs, o.arch.width, o.arch.layers, o.arch.decoder_width,
                      o.arch.r0_over_dx, o.arch.normalised_aggregation + 2 * o.arch.predict_increment, o.learning_rate, o.lr_step, o.lr_decay, o.batch_frames,
                      o.frame_stride) + fmt::format("|{}", o.seed);
 }
@@ -83,16 +96,32 @@ void shuffle(std::vector<std::size_t>& v, std::uint64_t seed) {
   }
 }
 
-int train(const TrainOptions& o, const DatasetInfo& info) {
+std::string dataset_name(const DatasetInfo& info) { return fs::path(info.dir).filename().string(); }
+
+int train(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
   const auto t_load = clock_type::now();
-  auto loading = [&](const char* split) {
-    return [&, split](std::size_t done, std::size_t total) {
-      if (!o.quiet && (done == total || done % 10 == 0)) fmt::print(stderr, "loading {}: {}/{} trajectories\n", split, done, total);
+  const GnnNormalisation z = training_normalisation(infos, o.arch);
+  const bool several = infos.size() > 1;
+  std::vector<FrameSample> train_frames, test_frames;
+  std::vector<std::size_t> train_counts, test_counts;
+  for (std::size_t d = 0; d < infos.size(); ++d) {
+    const DatasetInfo& info = infos[d];
+    auto loading = [&](const char* split) {
+      return [&, split](std::size_t done, std::size_t total) {
+        if (!o.quiet && (done == total || done % 10 == 0))
+          fmt::print(stderr, "loading {}{}: {}/{} trajectories\n", several ? dataset_name(info) + " " : "", split, done, total);
+      };
     };
-  };
-  const auto train_frames = load_split(info, "train", info.train_groups, o.arch, o.frame_stride, loading("train"));
-  const auto test_frames = load_split(info, "test", info.test_groups, o.arch, o.frame_stride, loading("test"));
-  if (train_frames.empty() || test_frames.empty()) throw std::runtime_error("the dataset has no train or no test frames");
+    // Several datasets: each one's squared error in units of its own target's standard deviation.
+    const float scale = several ? std::pow(z.output_std / training_normalisation(info, o.arch).output_std, 2.0f) : 0.0f;
+    const int index = static_cast<int>(d);
+    auto train_part = load_split(info, "train", info.train_groups, o.arch, z, o.frame_stride, index, scale, loading("train"));
+    auto test_part = load_split(info, "test", info.test_groups, o.arch, z, o.frame_stride, index, scale, loading("test"));
+    if (train_part.empty() || test_part.empty()) throw std::runtime_error(info.dir.string() + ": the dataset has no train or no test frames");
+    train_counts.push_back(train_part.size()), test_counts.push_back(test_part.size());
+    for (auto& f : train_part) train_frames.push_back(std::move(f));
+    for (auto& f : test_part) test_frames.push_back(std::move(f));
+  }
   std::size_t outliers = 0;
   for (const auto* set : {&train_frames, &test_frames})
     for (const auto& s : *set) outliers += s.outliers;
@@ -105,7 +134,7 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
   const int lr_step = o.lr_step > 0 ? o.lr_step : std::max(1, o.epochs / 4);
   const std::string log_path = path_with(o.out, ".training.csv"), ckpt_path = path_with(o.out, ".checkpoint");
-  const std::string fp = fingerprint(o, info);
+  const std::string fp = fingerprint(o, infos);
   int first_epoch = 1;
   std::vector<std::string> log_lines;
   if (o.resume && fs::exists(ckpt_path)) {
@@ -131,7 +160,6 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
   }
   if (log_lines.empty()) log_lines.push_back("epoch,train_loss,test_loss,test_rel_l2,persistence_rel_l2,learning_rate,seconds");
 
-  const GnnNormalisation z = training_normalisation(info, o.arch);
   std::vector<std::size_t> order(train_frames.size());
   Errors test{};
   double train_loss = 0.0;
@@ -156,7 +184,7 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
     }
     train_loss = sum / std::max<std::size_t>(batches, 1);
     if (!std::isfinite(train_loss)) throw std::runtime_error(fmt::format("the training loss is not finite at epoch {}", epoch));
-    test = evaluate(net, test_frames, z);
+    test = evaluate(net, test_frames, z, infos.size());
     const double seconds = seconds_since(t0);
     log_lines.push_back(fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.3e},{:.2f}", epoch, train_loss, test.loss, test.rel_l2,
                                     test.persistence_rel_l2, lr, seconds));
@@ -172,12 +200,16 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
       a.save_to(ckpt_path + ".tmp");
       fs::rename(ckpt_path + ".tmp", ckpt_path);
     }
-    if (!o.quiet)
+    if (!o.quiet) {
       fmt::print(stderr, "epoch {}/{}: train loss {:.4e}, test loss {:.4e}, test rel L2 {:.4f} (persistence {:.4f}), lr {:.1e}, {:.1f} s\n",
                  epoch, o.epochs, train_loss, test.loss, test.rel_l2, test.persistence_rel_l2, lr, seconds);
+      for (std::size_t d = 0; d < test.rel_l2_by_dataset.size(); ++d)
+        fmt::print(stderr, "  {}: test rel L2 {:.4f} (persistence {:.4f})\n", dataset_name(infos[d]), test.rel_l2_by_dataset[d],
+                   test.persistence_by_dataset[d]);
+    }
   }
-  if (first_epoch > o.epochs) test = evaluate(net, test_frames, z);
-  const Errors train_errors = evaluate(net, train_frames, z);
+  if (first_epoch > o.epochs) test = evaluate(net, test_frames, z, infos.size());
+  const Errors train_errors = evaluate(net, train_frames, z, infos.size());
 
   nlohmann::ordered_json metrics;
   metrics["epochs"] = o.epochs;
@@ -189,20 +221,43 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
   metrics["test_zero_rel_l2"] = 1.0;
   metrics["test_rel_l2_by_frame_quarter"] = test.rel_l2_by_quarter;
   metrics["test_persistence_rel_l2_by_frame_quarter"] = test.persistence_by_quarter;
+  if (several) {
+    nlohmann::ordered_json by, pers;
+    for (std::size_t d = 0; d < infos.size(); ++d)
+      by[dataset_name(infos[d])] = test.rel_l2_by_dataset[d], pers[dataset_name(infos[d])] = test.persistence_by_dataset[d];
+    metrics["test_rel_l2_by_dataset"] = by;
+    metrics["test_persistence_rel_l2_by_dataset"] = pers;
+  }
   metrics["note"] = "relative L2 of p - p_s over fluid particles off the free surface; quarters: frames [0, T/4), ..., [3T/4, T)";
   nlohmann::ordered_json data;
-  data["dataset"] = fs::path(info.dir).filename().string();
-  data["description"] = info.description;
-  data["dx"] = info.dx;
-  data["dt"] = info.dt;
-  data["frame_interval"] = info.frame_interval;
+  if (!several) {
+    const DatasetInfo& info = infos.front();
+    data["dataset"] = dataset_name(info);
+    data["description"] = info.description;
+    data["dx"] = info.dx;
+    data["dt"] = info.dt;
+    data["frame_interval"] = info.frame_interval;
+  } else {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (std::size_t d = 0; d < infos.size(); ++d)
+      list.push_back({{"dataset", dataset_name(infos[d])}, {"description", infos[d].description}, {"dx", infos[d].dx},
+                      {"dt", infos[d].dt}, {"frame_interval", infos[d].frame_interval}, {"train_frames", train_counts[d]},
+                      {"test_frames", test_counts[d]}});
+    data["datasets"] = list;
+    data["loss"] = "each dataset's squared errors in units of its own target's standard deviation; normalisation pooled over the datasets";
+  }
   data["frame_stride"] = o.frame_stride;
   data["train_frames"] = train_frames.size();
   data["test_frames"] = test_frames.size();
   data["outliers_left_out"] = outliers;
+  // One spacing for the model, or 0 where the datasets' differ: the graph radius then follows the
+  // spacing of the case it runs in (r0 is given in dx, the inputs carry no length scale of the graph).
+  double dx = infos.front().dx;
+  for (const auto& info : infos)
+    if (std::abs(info.dx - dx) > 1e-9 * dx) dx = 0.0;
   ModelRecord record;
   record.model = to_model(net, z);
-  record.dx = info.dx;
+  record.dx = dx;
   record.training_data = data.dump();
   record.metrics = metrics.dump();
   record.command = o.command_line;
@@ -218,19 +273,27 @@ int train(const TrainOptions& o, const DatasetInfo& info) {
 }  // namespace
 
 int train_command(const TrainOptions& o) {
-  DatasetInfo info;
+  std::vector<DatasetInfo> infos;
   try {
     if (o.epochs < 1 || o.batch_frames < 1 || o.frame_stride < 1) throw std::invalid_argument("--epochs, --batch-frames and --frame-stride must be at least 1");
     (void)make_gnn_model_shapes(o.arch);
     if (o.out.empty()) throw std::invalid_argument("--out MODEL.h5 is required");
-    info = read_dataset_info(o.data_dir);
+    if (o.data_dirs.empty()) throw std::invalid_argument("--data DIR is required");
+    for (const auto& dir : o.data_dirs) {
+      infos.push_back(read_dataset_info(dir));
+      // The record names each dataset by its folder's name.
+      for (std::size_t d = 0; d + 1 < infos.size(); ++d)
+        if (dataset_name(infos[d]) == dataset_name(infos.back()))
+          throw std::invalid_argument(fmt::format("--data {} and --data {}: two datasets of the same name ({}); the model's record names "
+                                                  "each dataset by its folder", infos[d].dir.string(), dir, dataset_name(infos.back())));
+    }
     if (const auto parent = fs::path(o.out).parent_path(); !parent.empty()) fs::create_directories(parent);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
   try {
-    return train(o, info);
+    return train(o, infos);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

@@ -13,9 +13,9 @@ float wall_loss_weight(bool free_surface, double wall_distance, double dx) {
 }
 
 std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& split, const std::vector<std::string>& groups,
-                                    const GnnArchitecture& arch, int stride, const std::function<void(std::size_t, std::size_t)>& progress) {
+                                    const GnnArchitecture& arch, const GnnNormalisation& z, int stride, int dataset, float loss_scale,
+                                    const std::function<void(std::size_t, std::size_t)>& progress) {
   const Hdf5Location file = open_hdf5_file((info.dir / (split + ".h5")).string());
-  const GnnNormalisation z = training_normalisation(info, arch);
   const double r0 = arch.r0_over_dx * info.dx;
   std::vector<FrameSample> out;
   GnnGraph graph;
@@ -24,7 +24,7 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
     const auto n = static_cast<std::int64_t>(t.n_fluid);
     for (std::size_t f = 0; f < t.frames; f += static_cast<std::size_t>(std::max(stride, 1))) {
       FrameSample s;
-      s.trajectory = static_cast<int>(g), s.frame = static_cast<int>(f), s.frames_in_trajectory = static_cast<int>(t.frames);
+      s.dataset = dataset, s.trajectory = static_cast<int>(g), s.frame = static_cast<int>(f), s.frames_in_trajectory = static_cast<int>(t.frames);
       s.inputs = torch::empty({n, kGnnInputs});
       s.target = torch::empty({n});
       s.loss_weight = torch::empty({n});
@@ -47,6 +47,7 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
         s.interior.data_ptr<float>()[i] = t.free_surface[k] || outlier ? 0.0f : 1.0f;
         s.outliers += outlier ? 1 : 0;
       }
+      if (loss_scale > 0.0f) s.loss_scale = torch::full({n}, loss_scale);
       build_gnn_graph(t.position.data() + t.at(f, 0) * 2, t.n_fluid, r0, arch.normalised_aggregation, graph);
       s.graph = to_tensors(graph);
       out.push_back(std::move(s));
@@ -67,6 +68,11 @@ FrameSample concatenate(const std::vector<const FrameSample*>& frames) {
     graphs.push_back(&f->graph);
   }
   s.inputs = torch::cat(in), s.target = torch::cat(tg), s.loss_weight = torch::cat(w);
+  if (frames[0]->loss_scale.defined()) {
+    std::vector<torch::Tensor> scale;
+    for (const auto* f : frames) scale.push_back(f->loss_scale);
+    s.loss_scale = torch::cat(scale);
+  }
   s.target_raw = torch::cat(tr), s.previous_raw = torch::cat(pr), s.interior = torch::cat(it);
   s.graph = learn::concatenate(graphs);
   return s;

@@ -13,10 +13,13 @@
 namespace isph::learn {
 
 struct FrameSample {
-  int trajectory = 0, frame = 0, frames_in_trajectory = 0;
+  int dataset = 0, trajectory = 0, frame = 0, frames_in_trajectory = 0;
   torch::Tensor inputs;        // (n, 4) standardised
   torch::Tensor target;        // (n) standardised p - p_s
   torch::Tensor loss_weight;   // (n) Eq. (21): 0 on the free surface, 3 within 3 dx of a wall, 2 within 6 dx, else 1
+  // (n) the squared error's factor, (pooled target std / the dataset's)^2, so that each dataset of
+  // several trained on together is scored in its own pressure scale; undefined (1) for one dataset.
+  torch::Tensor loss_scale;
   torch::Tensor target_raw;    // (n) p - p_s [Pa]
   torch::Tensor previous_raw;  // (n) previous p - p_s [Pa] (the persistence baseline)
   torch::Tensor interior;      // (n) float 1 off the free surface (and not an outlier)
@@ -27,10 +30,12 @@ struct FrameSample {
 // Eq. (21)'s weight of a fluid particle.
 float wall_loss_weight(bool free_surface, double wall_distance, double dx);
 
-// Loads `groups` of DIR/<split>.h5, every `stride`-th frame; `progress(done, total)` per trajectory.
+// Loads `groups` of DIR/<split>.h5, every `stride`-th frame, standardised with `z`;
+// `progress(done, total)` per trajectory. The frames carry `dataset` as their dataset's index and,
+// where loss_scale > 0, that factor on every particle (0: no factor, a dataset trained on alone).
 std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& split, const std::vector<std::string>& groups,
-                                    const GnnArchitecture& arch, int stride,
-                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                    const GnnArchitecture& arch, const GnnNormalisation& z, int stride, int dataset = 0,
+                                    float loss_scale = 0.0f, const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 // Several frames as one batch (block-diagonal graph).
 FrameSample concatenate(const std::vector<const FrameSample*>& frames);

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# One model trained on two families together (`isph train --data A --data B`), a coarse dam break
+# at dx = 0.04 m and a coarse sloshing tank at dx = 0.05 m:
+#  1. the inputs are standardised with the statistics of both training splits together, as numpy
+#     computes them from the two train.h5 files;
+#  2. the record lists both datasets, gives the test error on each, and the model, trained on two
+#     spacings, takes the graph radius from the dataset's or the case's dx (no spacing to refuse);
+#  3. `isph model evaluate` on each family's test set gives that dataset's figures of the record;
+#  4. the solver runs with it, and the same dataset given twice is refused (exit 2).
+set -eu
+isph=$1; cases=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+cat > "$work/dam_break.toml" <<SPEC
+[sweep]
+base_case = "$cases/dam_break_zhang_s31.toml"
+train_cases = 3
+test_cases = 1
+seed = 5
+frames = 20
+frame_interval = 0.012
+dx = 0.04
+[sweep.set]
+"geometry.tank_length" = 1.7
+[sweep.vary]
+"geometry.column_height" = { range = [0.25, 0.5], times = "geometry.tank_length" }
+SPEC
+cat > "$work/sloshing.toml" <<SPEC
+[sweep]
+base_case = "$cases/sloshing_zhang_s32.toml"
+train_cases = 3
+test_cases = 1
+seed = 6
+frames = 20
+frame_interval = 0.02
+dx = 0.05
+[sweep.vary]
+"motion.amplitude" = [0.005, 0.015]
+SPEC
+"$isph" generate "$work/dam_break.toml" --out "$work/dam_break" --quiet
+"$isph" generate "$work/sloshing.toml" --out "$work/sloshing" --quiet
+
+"$isph" train --data "$work/dam_break" --data "$work/sloshing" --out "$work/joint.h5" --epochs 6 --batch-frames 4 --quiet
+"$isph" model info "$work/joint.h5" > "$work/info.txt"
+cat "$work/info.txt"
+grep -q "^graph: r0 = 1.7 dx (trained on several spacings" "$work/info.txt" || { echo "the model should have no spacing of its own"; exit 1; }
+grep -q '"dataset":"dam_break".*"dataset":"sloshing"' "$work/info.txt" || { echo "the record should list both datasets"; exit 1; }
+
+# 1. Pooled input statistics: every fluid particle of both training splits (these coarse sweeps have
+# no pressure outliers; metadata.json counts them).
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+import h5py, numpy as np
+work = sys.argv[1]
+values = {k: [] for k in ("u_star", "v_star", "gamma", "p_previous_dynamic")}
+for name in ("dam_break", "sloshing"):
+    meta = json.load(open(f"{work}/{name}/metadata.json"))
+    assert meta["normalisation"]["outliers"] == 0, f"{name}: outliers in the coarse sweep"
+    with h5py.File(f"{work}/{name}/train.h5", "r") as f:
+        for g in f.values():
+            n = int(g.attrs["n_fluid"])
+            values["u_star"].append(g["u_star"][:, :n, 0].ravel()); values["v_star"].append(g["u_star"][:, :n, 1].ravel())
+            values["gamma"].append(g["gamma"][:, :n].ravel()); values["p_previous_dynamic"].append(g["p_previous_dynamic"][:, :n].ravel())
+printed = {}
+for line in open(f"{work}/info.txt"):
+    parts = line.strip().rstrip(",").split()
+    if len(parts) == 3 and parts[0].rstrip(":") in values:
+        printed[parts[0].rstrip(":")] = (float(parts[1].rstrip(",")), float(parts[2]))
+for k, v in values.items():
+    x = np.concatenate(v).astype(np.float64)
+    mean, std = x.mean(), x.std()
+    m, s = printed[k]
+    # model info prints 6 significant digits; the inputs are float32.
+    assert abs(m - mean) <= 1e-4 * max(abs(mean), std), f"{k}: mean {m} against {mean} over both datasets"
+    assert abs(s - std) <= 1e-4 * std, f"{k}: std {s} against {std} over both datasets"
+    print(f"{k}: pooled mean {m:.6g}, std {s:.6g}; numpy over both training splits {mean:.6g}, {std:.6g}")
+PY
+
+# 2-3. Each family's test set, scored by the inference engine at that dataset's dx, as the record has it.
+for name in dam_break sloshing; do
+  rec=$(grep "^  test_rel_l2_by_dataset: " "$work/info.txt" | sed "s/.*\"$name\":\([0-9.e-]*\).*/\1/")
+  pers=$(grep "^  test_persistence_rel_l2_by_dataset: " "$work/info.txt" | sed "s/.*\"$name\":\([0-9.e-]*\).*/\1/")
+  "$isph" model evaluate "$work/joint.h5" --data "$work/$name" > "$work/evaluate_$name.txt"
+  cat "$work/evaluate_$name.txt"
+  awk -v e="$rec" -v p="$pers" '{ for (i = 1; i <= NF; ++i) { if ($i == "surface") m = $(i + 1); if ($i == "persistence") q = $(i + 1) } }
+    END { m += 0; q += 0; exit !(e > 0 && m > 0 && (m - e) ^ 2 <= (1e-3 * e) ^ 2 && (q - p) ^ 2 <= (1e-3 * p) ^ 2) }' "$work/evaluate_$name.txt" ||
+    { echo "$name: model evaluate disagrees with the record ($rec, persistence $pers)"; exit 1; }
+done
+
+# 4. The solver runs with it at a third spacing, without a spacing warning.
+"$isph" run "$cases/sloshing_zhang_s32.toml" --set resolution.dx=0.04 --set time.end=0.1 --set 'solver.pressure="gnn"' \
+  --set "solver.model=\"$work/joint.h5\"" --out "$work/run" > "$work/run.log" 2>&1 || { cat "$work/run.log"; exit 1; }
+if grep -q "was trained at dx" "$work/run.log"; then cat "$work/run.log"; echo "no spacing warning expected"; exit 1; fi
+set +e
+"$isph" train --data "$work/sloshing" --data "$work/sloshing" --out "$work/twice.h5" --epochs 1 --quiet 2> "$work/twice.log"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "two datasets of the same name" "$work/twice.log" && [ ! -f "$work/twice.h5" ] ||
+  { cat "$work/twice.log"; echo "expected a refusal, exit 2, no model"; exit 1; }
+echo "ok"
