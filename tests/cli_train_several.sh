@@ -3,10 +3,11 @@
 # at dx = 0.04 m and a coarse sloshing tank at dx = 0.05 m:
 #  1. the inputs are standardised with the statistics of both training splits together, as numpy
 #     computes them from the two train.h5 files;
-#  2. the record lists both datasets, gives the test error on each, and the model, trained on two
-#     spacings, takes the graph radius from the dataset's or the case's dx (no spacing to refuse);
+#  2. the record lists both datasets and gives the test error on each; the model, trained on two
+#     spacings, has none of its own and takes the graph radius in the dataset's or the case's dx;
 #  3. `isph model evaluate` on each family's test set gives that dataset's figures of the record;
-#  4. the solver runs with it, and the same dataset given twice is refused (exit 2).
+#  4. the solver runs with it, warning at a spacing it was not trained at, and the same dataset given
+#     twice is refused (exit 2).
 set -eu
 isph=$1; cases=$2
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -86,10 +87,15 @@ for name in dam_break sloshing; do
     { echo "$name: model evaluate disagrees with the record ($rec, persistence $pers)"; exit 1; }
 done
 
-# 4. The solver runs with it at a third spacing, without a spacing warning.
-"$isph" run "$cases/sloshing_zhang_s32.toml" --set resolution.dx=0.04 --set time.end=0.1 --set 'solver.pressure="gnn"' \
-  --set "solver.model=\"$work/joint.h5\"" --out "$work/run" > "$work/run.log" 2>&1 || { cat "$work/run.log"; exit 1; }
-if grep -q "was trained at dx" "$work/run.log"; then cat "$work/run.log"; echo "no spacing warning expected"; exit 1; fi
+# 4. The solver runs with it: at one of its spacings without a warning, at a third one with a
+# warning that names the spacings it was trained at.
+for dx in 0.05 0.0625; do
+  "$isph" run "$cases/sloshing_zhang_s32.toml" --set resolution.dx=$dx --set time.end=0.1 --set 'solver.pressure="gnn"' \
+    --set "solver.model=\"$work/joint.h5\"" --out "$work/run_$dx" > "$work/run_$dx.log" 2>&1 || { cat "$work/run_$dx.log"; exit 1; }
+done
+if grep -q "was trained at dx" "$work/run_0.05.log"; then cat "$work/run_0.05.log"; echo "no spacing warning expected at dx 0.05"; exit 1; fi
+grep -q "was trained at dx = 0.04, 0.05 m and this run has dx = 0.0625 m" "$work/run_0.0625.log" ||
+  { cat "$work/run_0.0625.log"; echo "expected a warning naming the model's spacings"; exit 1; }
 set +e
 "$isph" train --data "$work/sloshing" --data "$work/sloshing" --out "$work/twice.h5" --epochs 1 --quiet 2> "$work/twice.log"; rc=$?
 set -e

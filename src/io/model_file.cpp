@@ -1,6 +1,7 @@
 #include "io/model_file.hpp"
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <utility>
 
 #include "io/hdf5_file.hpp"
@@ -12,7 +13,10 @@ constexpr const char* kFormat = "isph-gnn-pressure-model";
 
 std::string input_names() {
   std::string s;
-  for (const char* n : kGnnInputNames) s += (s.empty() ? "" : ",") + std::string(n);
+  for (const char* n : kGnnInputNames) {
+    if (!s.empty()) s += ',';
+    s += n;
+  }
   return s;
 }
 
@@ -147,6 +151,16 @@ ModelRecord read_model_file(const std::string& path) {
     const std::string what = e.what();
     throw ModelFileError(what.rfind(path, 0) == 0 ? what : path + ": " + what);
   }
+}
+
+std::vector<double> training_spacings(const ModelRecord& record) {
+  if (record.dx > 0.0) return {record.dx};
+  std::vector<double> out;
+  const auto data = nlohmann::json::parse(record.training_data, nullptr, false);
+  if (data.is_object() && data.contains("datasets") && data["datasets"].is_array())
+    for (const auto& d : data["datasets"])
+      if (d.is_object() && d.contains("dx") && d["dx"].is_number()) out.push_back(d["dx"].get<double>());
+  return out;
 }
 
 }  // namespace isph

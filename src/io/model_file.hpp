@@ -30,7 +30,7 @@ class ModelFileError : public std::runtime_error {
 
 struct ModelRecord {
   GnnModel model;
-  double dx = 0.0;                 // particle spacing of the training data [m]
+  double dx = 0.0;                 // particle spacing of the training data [m]; 0: datasets of several (training_data lists them)
   std::string training_data = "{}";  // JSON
   std::string metrics = "{}";        // JSON
   std::string command;               // how it was trained
@@ -40,6 +40,9 @@ struct ModelRecord {
 // Writes PATH atomically (PATH.tmp, then renamed).
 void write_model_file(const std::string& path, const ModelRecord& record);
 ModelRecord read_model_file(const std::string& path);
+// The spacings a model was trained at: its dx, or for a model of several datasets (dx 0) the dx of
+// each dataset that its training record lists (none where the record lists none).
+std::vector<double> training_spacings(const ModelRecord& record);
 // A parameter of the model: its name in the file (and the PyTorch module), its array, its shape.
 struct ModelParameter {
   std::string name;

@@ -1,6 +1,7 @@
 #include "pressure/gnn/gnn_pressure.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 
@@ -30,10 +31,13 @@ void GnnPressure::predict(Particles& P, const double* u_star, const double* v_st
 }
 
 std::string gnn_spacing_warning(const ModelRecord& record, const std::string& model_path, double dx) {
-  if (record.dx <= 0.0 || std::abs(record.dx - dx) <= 1e-3 * dx) return "";
+  const std::vector<double> spacings = training_spacings(record);
+  if (spacings.empty()) return "";
+  for (double s : spacings)
+    if (std::abs(s - dx) <= 1e-3 * dx) return "";
   return fmt::format("{} was trained at dx = {} m and this run has dx = {} m: its inputs (u*, gamma, p - p_s) "
                      "and the graph it was trained on differ at another spacing, so expect larger errors",
-                     model_path, record.dx, dx);
+                     model_path, fmt::join(spacings, ", "), dx);
 }
 
 }  // namespace isph
