@@ -40,7 +40,8 @@ SPEC
 "$isph" generate "$work/dam_break.toml" --out "$work/dam_break" --quiet
 "$isph" generate "$work/sloshing.toml" --out "$work/sloshing" --quiet
 
-"$isph" train --data "$work/dam_break" --data "$work/sloshing" --out "$work/joint.h5" --epochs 6 --batch-frames 4 --quiet
+# (one path with a trailing slash: the record still names it by its folder)
+"$isph" train --data "$work/dam_break" --data "$work/sloshing/" --out "$work/joint.h5" --epochs 6 --batch-frames 4 --quiet
 "$isph" model info "$work/joint.h5" > "$work/info.txt"
 cat "$work/info.txt"
 grep -q "^graph: r0 = 1.7 dx (trained on several spacings" "$work/info.txt" || { echo "the model should have no spacing of its own"; exit 1; }

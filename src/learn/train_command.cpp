@@ -96,7 +96,8 @@ void shuffle(std::vector<std::size_t>& v, std::uint64_t seed) {
   }
 }
 
-std::string dataset_name(const DatasetInfo& info) { return fs::path(info.dir).filename().string(); }
+// A dataset's folder name, also where its path is given with a trailing slash or as ".".
+std::string dataset_name(const DatasetInfo& info) { return fs::weakly_canonical(info.dir).filename().string(); }
 
 int train(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
   const auto t_load = clock_type::now();
