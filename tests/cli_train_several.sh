@@ -6,8 +6,8 @@
 #  2. the record lists both datasets and gives the test error on each; the model, trained on two
 #     spacings, has none of its own and takes the graph radius in the dataset's or the case's dx;
 #  3. `isph model evaluate` on each family's test set gives that dataset's figures of the record;
-#  4. the solver runs with it, warning at a spacing it was not trained at, and the same dataset given
-#     twice is refused (exit 2).
+#  4. the solver runs with it, warning at a spacing it was not trained at; the same dataset given
+#     twice, and a dataset whose statistics have no counts to pool, are refused (exit 2).
 set -eu
 isph=$1; cases=$2
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -102,4 +102,18 @@ set +e
 set -e
 [ $rc -eq 2 ] && grep -q "two datasets of the same name" "$work/twice.log" && [ ! -f "$work/twice.h5" ] ||
   { cat "$work/twice.log"; echo "expected a refusal, exit 2, no model"; exit 1; }
+# A dataset whose statistics carry no counts cannot be pooled: refused, exit 2, no model.
+cp -r "$work/sloshing" "$work/nocount"
+/usr/bin/python3 - "$work/nocount/metadata.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+for v in m["normalisation"].values():
+    if isinstance(v, dict): v.pop("count", None)
+json.dump(m, open(sys.argv[1], "w"))
+PY
+set +e
+"$isph" train --data "$work/dam_break" --data "$work/nocount" --out "$work/nocount.h5" --epochs 1 --quiet 2> "$work/nocount.log"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "no count to pool" "$work/nocount.log" && [ ! -f "$work/nocount.h5" ] ||
+  { cat "$work/nocount.log"; echo "expected a refusal of the dataset without counts, exit 2, no model"; exit 1; }
 echo "ok"

@@ -150,8 +150,11 @@ MomentSummary pooled(const std::vector<MomentSummary>& parts) {
   MomentSummary p;
   p.count = 0.0;
   double sum = 0.0;
-  for (const auto& m : parts) p.count += m.count, sum += m.count * m.mean;
-  if (p.count <= 0.0) throw std::runtime_error("the datasets' statistics have no counts to pool");
+  for (const auto& m : parts) {
+    if (m.count <= 0.0)
+      throw std::invalid_argument("a dataset's normalisation statistics have no count to pool them by (metadata.json without \"count\")");
+    p.count += m.count, sum += m.count * m.mean;
+  }
   p.mean = sum / p.count;
   double var = 0.0;
   for (const auto& m : parts) var += m.count * (m.std * m.std + (m.mean - p.mean) * (m.mean - p.mean));
