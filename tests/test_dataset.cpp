@@ -176,13 +176,8 @@ isph::MomentSummary moments_of(const std::vector<double>& v) {
 isph::DatasetInfo info_of(const std::vector<double>& input, const std::vector<double>& output) {
   isph::DatasetInfo info;
   const isph::MomentSummary in = moments_of(input), out = moments_of(output);
-  for (int k = 0; k < isph::kGnnInputs; ++k) {
-    info.input_moments[k] = in;
-    info.normalisation.input_mean[k] = static_cast<float>(in.mean), info.normalisation.input_std[k] = static_cast<float>(in.std);
-  }
+  info.input_moments.fill(in);
   info.output_moments = out, info.increment_moments = out;
-  info.normalisation.output_mean = static_cast<float>(out.mean), info.normalisation.output_std = static_cast<float>(out.std);
-  info.increment_mean = static_cast<float>(out.mean), info.increment_std = static_cast<float>(out.std);
   return info;
 }
 

@@ -138,13 +138,16 @@ void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases
   write_atomically(dir / "metadata.json", [&](std::ostream& s) { s << m.dump(1) << "\n"; });
 }
 
-GnnNormalisation training_normalisation(const DatasetInfo& info, const GnnArchitecture& arch) {
-  GnnNormalisation z = info.normalisation;
-  if (arch.predict_increment) z.output_mean = info.increment_mean, z.output_std = info.increment_std;
+namespace {
+
+// The network's float normalisation from the statistics (a standard deviation of zero taken as 1e-12).
+GnnNormalisation to_normalisation(const std::array<MomentSummary, kGnnInputs>& in, const MomentSummary& out) {
+  GnnNormalisation z;
+  for (int k = 0; k < kGnnInputs; ++k)
+    z.input_mean[k] = static_cast<float>(in[k].mean), z.input_std[k] = std::max(static_cast<float>(in[k].std), 1e-12f);
+  z.output_mean = static_cast<float>(out.mean), z.output_std = std::max(static_cast<float>(out.std), 1e-12f);
   return z;
 }
-
-namespace {
 
 MomentSummary pooled(const std::vector<MomentSummary>& parts) {
   MomentSummary p;
@@ -164,22 +167,21 @@ MomentSummary pooled(const std::vector<MomentSummary>& parts) {
 
 }  // namespace
 
+GnnNormalisation training_normalisation(const DatasetInfo& info, const GnnArchitecture& arch) {
+  return to_normalisation(info.input_moments, arch.predict_increment ? info.increment_moments : info.output_moments);
+}
+
 GnnNormalisation training_normalisation(const std::vector<DatasetInfo>& infos, const GnnArchitecture& arch) {
   if (infos.empty()) throw std::invalid_argument("no dataset to take the normalisation from");
   if (infos.size() == 1) return training_normalisation(infos.front(), arch);
-  GnnNormalisation z;
   auto gather = [&](auto&& pick) {
     std::vector<MomentSummary> parts;
     for (const auto& info : infos) parts.push_back(pick(info));
     return pooled(parts);
   };
-  for (int k = 0; k < kGnnInputs; ++k) {
-    const MomentSummary m = gather([k](const DatasetInfo& i) { return i.input_moments[k]; });
-    z.input_mean[k] = static_cast<float>(m.mean), z.input_std[k] = std::max(static_cast<float>(m.std), 1e-12f);
-  }
-  const MomentSummary out = gather([&](const DatasetInfo& i) { return arch.predict_increment ? i.increment_moments : i.output_moments; });
-  z.output_mean = static_cast<float>(out.mean), z.output_std = std::max(static_cast<float>(out.std), 1e-12f);
-  return z;
+  std::array<MomentSummary, kGnnInputs> in;
+  for (int k = 0; k < kGnnInputs; ++k) in[k] = gather([k](const DatasetInfo& i) { return i.input_moments[k]; });
+  return to_normalisation(in, gather([&](const DatasetInfo& i) { return arch.predict_increment ? i.increment_moments : i.output_moments; }));
 }
 
 DatasetInfo read_dataset_info(const fs::path& dir) {
@@ -209,18 +211,7 @@ DatasetInfo read_dataset_info(const fs::path& dir) {
     const auto& q = n.at(key);
     return MomentSummary{q.value("count", 0.0), q.at("mean").get<double>(), q.at("std").get<double>()};
   };
-  int k = 0;
-  for (const char* name : kGnnInputNames) {
-    const char* key = std::string(name) == "p_previous_dynamic" ? "p_previous_dynamic" : name;
-    info.normalisation.input_mean[k] = n.at(key).at("mean").get<float>();
-    info.normalisation.input_std[k] = std::max(n.at(key).at("std").get<float>(), 1e-12f);
-    info.input_moments[k] = moments(key);
-    ++k;
-  }
-  info.normalisation.output_mean = n.at("p_dynamic").at("mean").get<float>();
-  info.normalisation.output_std = std::max(n.at("p_dynamic").at("std").get<float>(), 1e-12f);
-  info.increment_mean = n.at("p_dynamic_increment").at("mean").get<float>();
-  info.increment_std = std::max(n.at("p_dynamic_increment").at("std").get<float>(), 1e-12f);
+  for (int k = 0; k < kGnnInputs; ++k) info.input_moments[k] = moments(kGnnInputNames[k]);
   info.output_moments = moments("p_dynamic");
   info.increment_moments = moments("p_dynamic_increment");
   for (const auto& t : m["trajectories"]["train"]) info.train_groups.push_back(t.at("group"));

@@ -54,9 +54,9 @@ struct DatasetInfo {
   std::filesystem::path dir;
   double dx = 0.0, dt = 0.0, frame_interval = 0.0;
   std::string description;  // base case and spec, for the model's record
-  GnnNormalisation normalisation;    // output: of p - p_s
-  float increment_mean = 0.0f, increment_std = 1.0f;  // of p - p_previous over a step (increment target)
-  std::array<MomentSummary, kGnnInputs> input_moments;  // the same statistics in double, with their counts
+  // The normalisation statistics: of the inputs, of p - p_s, and of p - p_previous over a step (the
+  // increment target).
+  std::array<MomentSummary, kGnnInputs> input_moments;
   MomentSummary output_moments, increment_moments;
   std::vector<std::string> train_groups, test_groups;
 };
