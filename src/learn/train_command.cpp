@@ -26,9 +26,8 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 
 torch::Tensor weighted_loss(const torch::Tensor& prediction, const FrameSample& s) {
-  if (s.loss_scale.defined())
-    return (s.loss_weight * s.loss_scale * (prediction - s.target).square()).sum() / s.loss_weight.sum().clamp_min(1e-12);
-  return (s.loss_weight * (prediction - s.target).square()).sum() / s.loss_weight.sum().clamp_min(1e-12);
+  const torch::Tensor w = s.loss_scale.defined() ? s.loss_weight * s.loss_scale : s.loss_weight;
+  return (w * (prediction - s.target).square()).sum() / s.loss_weight.sum().clamp_min(1e-12);
 }
 
 struct Errors {
