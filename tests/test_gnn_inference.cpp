@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <bit>
 #include <cfloat>
 #include <cmath>
@@ -324,6 +325,71 @@ TEST(GnnInference, RejectsInvalidModelAndGraph) {
   g.offset = {0, 0, 0};  // one entry short
   std::vector<float> in(3 * kGnnInputs, 0.0f), out(3);
   EXPECT_THROW(engine.run(in.data(), g, out.data()), std::invalid_argument);
+}
+
+// ---- The frame's pressure scale (GnnArchitecture::frame_pressure_scale) ------------------------
+
+TEST(GnnPressureScale, IsTheRmsOfThePreviousPressureWithoutOutliersAtLeastItsFloor) {
+  // Channel 3 holds p_previous - p_s; the frame's largest p_s is 1 000 Pa, so 1e9 Pa is an outlier
+  // (above 20 times it) and is left out: rms(3, -4, 0) = sqrt(25 / 3).
+  std::vector<float> in(4 * kGnnInputs, 0.0f);
+  const float p[4] = {3.0f, -4.0f, 0.0f, 1e9f};
+  for (int i = 0; i < 4; ++i) in[i * kGnnInputs + 3] = p[i];
+  EXPECT_DOUBLE_EQ(gnn_pressure_scale(in.data(), 4, 1000.0), std::sqrt(25.0 / 3.0));
+  // Near rest the floor holds: 1e-3 of the largest p_s (10 Pa here) against an rms of 5 Pa.
+  for (int i = 0; i < 4; ++i) in[i * kGnnInputs + 3] = i % 2 ? 5.0f : -5.0f;
+  EXPECT_DOUBLE_EQ(gnn_pressure_scale(in.data(), 4, 1e4), 10.0);
+  // Nothing to take a scale from: 1 Pa.
+  for (float& v : in) v = 0.0f;
+  EXPECT_EQ(gnn_pressure_scale(in.data(), 4, 0.0), 1.0);
+
+  // Applied: gamma to gamma dx^2 / s and p to p / s, u* left alone; a model without it is untouched.
+  std::vector<float> frame = {0.5f, -0.25f, 8.0e4f, 30.0f, 0.1f, 0.2f, -2.0e4f, -40.0f};
+  const std::vector<float> raw = frame;
+  GnnArchitecture plain, scaled;
+  scaled.frame_pressure_scale = true;
+  EXPECT_EQ(apply_gnn_pressure_scale(plain, frame.data(), 2, 0.01, 1000.0), 1.0);
+  EXPECT_EQ(frame, raw);
+  const double s = apply_gnn_pressure_scale(scaled, frame.data(), 2, 0.01, 1000.0);
+  EXPECT_DOUBLE_EQ(s, std::sqrt((30.0 * 30.0 + 40.0 * 40.0) / 2.0));  // 35.36 Pa
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(frame[i * kGnnInputs + 0], raw[i * kGnnInputs + 0]);
+    EXPECT_EQ(frame[i * kGnnInputs + 1], raw[i * kGnnInputs + 1]);
+    EXPECT_FLOAT_EQ(frame[i * kGnnInputs + 2], static_cast<float>(raw[i * kGnnInputs + 2] * 1e-4 / s));
+    EXPECT_FLOAT_EQ(frame[i * kGnnInputs + 3], static_cast<float>(raw[i * kGnnInputs + 3] / s));
+  }
+}
+
+TEST(GnnPressureScale, TheNetworksPressureScalesWithTheFramesPressure) {
+  // With the frame's scale taken out, a frame whose gamma and p_previous - p_s (and p_s) are four
+  // times another's gets four times its output, to the bit (a power of two commutes with every
+  // rounding on the way); without it the network's map is not homogeneous.
+  GnnArchitecture arch;
+  arch.frame_pressure_scale = true;
+  const GnnModel model = random_model(arch, 14);
+  const Points pts = jittered_lattice(20, 10, kDx, 15);
+  GnnGraph g;
+  build_gnn_graph(pts.x.data(), pts.y.data(), pts.size(), 1.7 * kDx, false, g);
+  const std::size_t n = pts.size();
+  std::vector<float> base = random_inputs(random_model(GnnArchitecture{}, 16), n, 17);
+  std::vector<float> four = base;
+  for (std::size_t i = 0; i < n; ++i) four[i * kGnnInputs + 2] *= 4.0f, four[i * kGnnInputs + 3] *= 4.0f;
+  auto pressure = [&](const GnnModel& m, std::vector<float> in, double p_s_max) {
+    const double s = apply_gnn_pressure_scale(m.arch, in.data(), n, kDx, p_s_max);
+    std::vector<float> out(n);
+    GnnInference(m).run(in.data(), g, out.data());
+    std::vector<double> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = out[i] * s;
+    return p;
+  };
+  const std::vector<double> p1 = pressure(model, base, 2000.0), p4 = pressure(model, four, 8000.0);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(p4[i], 4.0 * p1[i]) << "node " << i;
+  GnnModel unscaled = model;
+  unscaled.arch.frame_pressure_scale = false;
+  const std::vector<double> q1 = pressure(unscaled, base, 2000.0), q4 = pressure(unscaled, four, 8000.0);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, std::abs(q4[i] - 4.0 * q1[i]) / (std::abs(q1[i]) + 1.0));
+  EXPECT_GT(worst, 0.01);
 }
 
 }  // namespace

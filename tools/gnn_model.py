@@ -11,8 +11,9 @@ free surface. With --compare, also the largest difference from the CSV that
 `isph model predict` wrote for the same frame (exit code 1 above --tolerance, relative to the
 largest prediction). Needs Debian's python3-torch, python3-h5py and python3-numpy.
 
-As a library: `load_model(path)` returns (module, record); `module(inputs, edge_index, weights)`
-takes raw inputs (N, 4) and returns raw p - p_s (N).
+As a library: `load_model(path)` returns (module, record); `module(inputs, edge_index, weights,
+dx, p_s_max)` takes raw inputs (N, 4) and returns raw p - p_s (N); dx and the frame's largest p_s
+are needed by models with the frame's pressure scale (architecture pressure_scale = "frame").
 """
 import argparse
 import csv
@@ -28,6 +29,8 @@ except ImportError as e:  # pragma: no cover
              "(scripts/install_deps.sh) and run this script with /usr/bin/python3")
 
 INPUTS = "u_star,v_star,gamma,p_previous_dynamic"
+OUTLIER_HEADS = 20.0  # kOutlierHeads
+PRESSURE_SCALE_FLOOR = 1e-3  # kGnnPressureScaleFloor
 
 
 def gelu(x):
@@ -51,9 +54,10 @@ class MessagePassing(torch.nn.Module):
 class PressureGnn(torch.nn.Module):
     """Raw inputs in, raw p - p_s out: q = network(standardised inputs), raw = q * output_std + output_mean."""
 
-    def __init__(self, width, layers, decoder_width, mean, std, out_mean, out_std, increment):
+    def __init__(self, width, layers, decoder_width, mean, std, out_mean, out_std, increment, frame_scale=False):
         super().__init__()
         self.increment = increment
+        self.frame_scale = frame_scale
         self.encoder = torch.nn.Sequential(torch.nn.Linear(4, width), torch.nn.GELU(approximate="tanh"),
                                            torch.nn.Linear(width, width))
         self.layers = torch.nn.ModuleList(MessagePassing(width) for _ in range(layers))
@@ -63,14 +67,27 @@ class PressureGnn(torch.nn.Module):
         self.register_buffer("std", torch.as_tensor(std, dtype=torch.float32))
         self.out_mean, self.out_std = float(out_mean), float(out_std)
 
-    def forward(self, raw_inputs, edge_index, edge_weight):
+    def forward(self, raw_inputs, edge_index, edge_weight, dx=None, p_s_max=None):
+        scale = 1.0
+        if self.frame_scale:
+            # The frame's pressure scale (src/pressure/gnn/gnn_model.hpp): the rms of p_previous - p_s
+            # without the outliers, at least 1e-3 of the largest p_s; gamma dx^2 and p_previous - p_s
+            # in its units, the output multiplied by it.
+            p = raw_inputs[:, 3].double()
+            kept = p.abs() <= OUTLIER_HEADS * p_s_max
+            rms = float(p[kept].square().mean().sqrt()) if bool(kept.any()) else 0.0
+            scale = max(rms, PRESSURE_SCALE_FLOOR * p_s_max) or 1.0
+            raw_inputs = raw_inputs.clone()
+            raw_inputs[:, 2] = (raw_inputs[:, 2].double() * (dx * dx / scale)).float()
+            raw_inputs[:, 3] = (raw_inputs[:, 3].double() / scale).float()
         h = self.encoder((raw_inputs - self.mean) / self.std)
         receivers, senders = edge_index
         for layer in self.layers:
             h = layer(h, receivers, senders, edge_weight)
         p = self.decoder(h).squeeze(1) * self.out_std + self.out_mean
         # "increment" models give the change of p - p_s over the step, added to the input p_previous - p_s.
-        return p + raw_inputs[:, 3] if self.increment else p
+        p = p + raw_inputs[:, 3] if self.increment else p
+        return p * scale if self.frame_scale else p
 
 
 def text(attr):
@@ -88,8 +105,12 @@ def load_model(path):
         target = text(a["target"])
         if target not in ("pressure", "increment"):
             sys.exit(f"error: {path}: architecture target {target} is not supported")
+        scale = text(a["pressure_scale"]) if "pressure_scale" in a else "none"
+        if scale not in ("none", "frame"):
+            sys.exit(f"error: {path}: architecture pressure_scale {scale} is not supported")
         module = PressureGnn(int(a["width"]), int(a["layers"]), int(a["decoder_width"]), n["input_mean"][()],
-                             n["input_std"][()], n["output_mean"][0], n["output_std"][0], target == "increment")
+                             n["input_std"][()], n["output_mean"][0], n["output_std"][0], target == "increment",
+                             scale == "frame")
         state = {name: torch.from_numpy(np.asarray(f["weights"][name][()], dtype=np.float32))
                  for name in f["weights"]}
         missing, unexpected = module.load_state_dict(state, strict=False)
@@ -134,6 +155,7 @@ def main():
         u = g["u_star"][fr, :n]
         raw = np.column_stack([u[:, 0], u[:, 1], g["gamma"][fr, :n], g["p_previous_dynamic"][fr, :n]]).astype(np.float32)
         target = g["p_dynamic"][fr, :n].astype(np.float64)
+        p_s_max = float(np.max(g["p_s"][fr, :n]))
         interior = g["free_surface"][fr, :n] == 0
     # The graph radius is given in dx: the dataset's, which a model trained on several spacings
     # (dx 0 in its file) takes from the case it runs in.
@@ -141,7 +163,7 @@ def main():
         dx = float(json.load(fh)["dx"])
     edges, weights = graph(xy, record["r0_over_dx"] * dx, record["normalised"])
     with torch.no_grad():
-        p = module(torch.from_numpy(raw), edges, weights).numpy().astype(np.float64)
+        p = module(torch.from_numpy(raw), edges, weights, dx, p_s_max).numpy().astype(np.float64)
     err = np.linalg.norm((p - target)[interior]) / max(np.linalg.norm(target[interior]), 1e-300)
     print(f"{args.split} {args.trajectory} frame {fr}: {n} fluid particles, {edges.shape[1]} edges, "
           f"relative L2 error of p - p_s off the free surface {err:.4f}")

@@ -62,7 +62,10 @@ struct FramePredictor {
     }
     const GnnArchitecture& a = record.model.arch;
     build_gnn_graph(t.position.data() + t.at(frame, 0) * 2, n, a.r0_over_dx * dx, a.normalised_aggregation, graph);
+    const double scale = apply_gnn_pressure_scale(a, inputs.data(), n, dx, frame_max_hydrostatic(t, frame));
     engine.run(inputs.data(), graph, out.data());
+    if (scale != 1.0)
+      for (float& v : out) v = static_cast<float>(v * scale);
     return out;
   }
 };
@@ -97,6 +100,10 @@ int model_info_command(const std::string& path) {
                z.output_mean, z.output_std);
   else
     fmt::print("output: {} (mean {:.6g}, std {:.6g})\n", kGnnOutputName, z.output_mean, z.output_std);
+  if (a.frame_pressure_scale)
+    fmt::print("pressure scale: the frame's, s = rms of p_previous_dynamic over the fluid (at least {:g} of the largest p_s); "
+               "inputs gamma dx^2 / s and p_previous_dynamic / s, output times s (the statistics above are of these)\n",
+               kGnnPressureScaleFloor);
   print_json_block("training data", r.training_data);
   print_json_block("metrics", r.metrics);
   fmt::print("command: {}\n", r.command);

@@ -22,6 +22,11 @@ int main(int argc, char** argv) {
   std::string target = "pressure";
   app.add_option("--target", target, "What the decoder gives: pressure (p - p_s) or increment (its change over the step)")
       ->check(CLI::IsMember({"pressure", "increment"}));
+  std::string pressure_scale = "none";
+  app.add_option("--pressure-scale", pressure_scale,
+                 "none, or frame: gamma and p_previous - p_s in units of each frame's pressure scale (the rms of p_previous - p_s), "
+                 "the output multiplied back; for datasets of different pressure scales trained on together")
+      ->check(CLI::IsMember({"none", "frame"}));
   app.add_option("--lr", train.learning_rate, "Initial learning rate (default 2e-3)");
   app.add_option("--lr-step", train.lr_step, "Epochs between learning-rate halvings (default epochs / 4)");
   app.add_option("--batch-frames", train.batch_frames, "Frames per optimiser step (default 8)");
@@ -38,5 +43,6 @@ int main(int argc, char** argv) {
   train.command_line = "isph train";
   for (int i = 1; i < argc; ++i) train.command_line += " " + std::string(argv[i]);
   train.arch.predict_increment = target == "increment";
+  train.arch.frame_pressure_scale = pressure_scale == "frame";
   return isph::learn::train_command(train);
 }

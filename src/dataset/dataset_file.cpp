@@ -17,14 +17,8 @@ namespace fs = std::filesystem;
 namespace isph {
 namespace {
 
-// Running sums in double over a fixed order of values: the same statistics on every run.
-struct Moments {
-  double n = 0, sum = 0, sum2 = 0;
-  void add(double v) { n += 1, sum += v, sum2 += v * v; }
-  double mean() const { return n > 0 ? sum / n : 0.0; }
-  double std() const { return n > 1 ? std::sqrt(std::max(sum2 / n - mean() * mean(), 0.0)) : 1.0; }
-  nlohmann::ordered_json json() const { return {{"mean", mean()}, {"std", std()}, {"count", n}}; }
-};
+using Moments = RunningMoments;
+nlohmann::ordered_json to_json(const Moments& m) { return {{"mean", m.mean()}, {"std", m.std()}, {"count", m.n}}; }
 
 struct Statistics {
   std::array<Moments, kGnnInputs> in;
@@ -130,9 +124,9 @@ void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases
                                  "both without outliers"},
                         {"outlier_rule", fmt::format("|p - p_s| or |p_previous - p_s| above {:g} times the frame's largest p_s", kOutlierHeads)},
                         {"outliers", stats.outliers},
-                        {"u_star", stats.in[0].json()}, {"v_star", stats.in[1].json()}, {"gamma", stats.in[2].json()},
-                        {"p_previous_dynamic", stats.in[3].json()}, {"p_dynamic", stats.out.json()},
-                        {"p_dynamic_increment", stats.increment.json()}};
+                        {"u_star", to_json(stats.in[0])}, {"v_star", to_json(stats.in[1])}, {"gamma", to_json(stats.in[2])},
+                        {"p_previous_dynamic", to_json(stats.in[3])}, {"p_dynamic", to_json(stats.out)},
+                        {"p_dynamic_increment", to_json(stats.increment)}};
   m["trajectories"] = splits;
   m["diverged"] = diverged;  // cases whose simulation diverged, left out of the dataset
   write_atomically(dir / "metadata.json", [&](std::ostream& s) { s << m.dump(1) << "\n"; });

@@ -4,6 +4,7 @@
 // dt, frame interval, the fields with their shapes and units, each trajectory's parameters, the
 // normalisation statistics of the network's inputs and output over the training split, and the
 // program version. metadata.json is written last: a folder without it is not a finished dataset.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -19,15 +20,7 @@ namespace isph {
 inline constexpr const char* kDatasetFormat = "isph-pressure-dataset";
 inline constexpr int kDatasetFormatVersion = 1;
 
-// A pressure the network should neither learn nor be judged on: |p - p_s| above
-// kOutlierHeads times the frame's largest hydrostatic pressure. The PPE solve now and then leaves
-// an isolated particle at an impact with 10^6 to 10^9 Pa (seen in the dam-break sweep at
-// dx = 0.02 m, one particle in ~10^6); such values are artefacts of a nearly empty
-// neighbourhood, not flow, and one of them outweighs every other error of a frame.
-inline constexpr double kOutlierHeads = 20.0;
-inline bool is_pressure_outlier(double p_dynamic, double frame_max_p_s) {
-  return std::abs(p_dynamic) > kOutlierHeads * frame_max_p_s;
-}
+// The pressure outliers (is_pressure_outlier, gnn_model.hpp) are neither learnt nor scored.
 // The largest p_s over the fluid particles of a frame.
 double frame_max_hydrostatic(const Trajectory& t, std::size_t frame);
 // Whether either pressure of particle i in a frame is an outlier (frame_max_p_s: of that frame).
@@ -48,6 +41,15 @@ void assemble_dataset(const SweepSpec& spec, const std::vector<SweepCase>& cases
 // metadata.json holds them: what the statistics of several datasets pooled together need.
 struct MomentSummary {
   double count = 0.0, mean = 0.0, std = 1.0;
+};
+
+// Running sums in double over a fixed order of values: the same statistics on every run.
+struct RunningMoments {
+  double n = 0, sum = 0, sum2 = 0;
+  void add(double v) { n += 1, sum += v, sum2 += v * v; }
+  void add(const RunningMoments& o) { n += o.n, sum += o.sum, sum2 += o.sum2; }
+  double mean() const { return n > 0 ? sum / n : 0.0; }
+  double std() const { return n > 1 ? std::sqrt(std::max(sum2 / n - mean() * mean(), 0.0)) : 1.0; }
 };
 
 struct DatasetInfo {

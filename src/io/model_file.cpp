@@ -65,6 +65,7 @@ void write_model_file(const std::string& path, const ModelRecord& r) {
       a.set_attribute("r0_over_dx", arch.r0_over_dx);
       a.set_attribute("normalised_aggregation", static_cast<std::int64_t>(arch.normalised_aggregation));
       a.set_attribute("target", std::string(arch.predict_increment ? "increment" : "pressure"));
+      a.set_attribute("pressure_scale", std::string(arch.frame_pressure_scale ? "frame" : "none"));
       a.set_attribute("dx", r.dx);
     }
     {
@@ -123,6 +124,11 @@ ModelRecord read_model_file(const std::string& path) {
     if (target != "pressure" && target != "increment")
       throw ModelFileError(path + ": architecture target '" + target + "' is not supported (pressure, increment)");
     arch.predict_increment = target == "increment";
+    // Absent in the files written before the option: no scale.
+    const std::string scale = a.has_attribute("pressure_scale") ? a.string_attribute("pressure_scale") : "none";
+    if (scale != "none" && scale != "frame")
+      throw ModelFileError(path + ": architecture pressure_scale '" + scale + "' is not supported (none, frame)");
+    arch.frame_pressure_scale = scale == "frame";
     r.dx = a.number_attribute("dx");
     r.model = make_gnn_model_shapes(arch);
     const auto n = f.open_group("normalisation");

@@ -4,7 +4,10 @@
 //                           inputs (comma-separated names), output, activation = "gelu_tanh"
 //   /architecture     attrs width, layers, decoder_width, r0_over_dx, normalised_aggregation, dx,
 //                           target ("pressure": the network gives p - p_s; "increment": its change
-//                           over the step, added to the input p_previous - p_s)
+//                           over the step, added to the input p_previous - p_s),
+//                           pressure_scale ("none", or "frame": gamma and p_previous - p_s divided
+//                           by the frame's pressure scale, the output multiplied by it,
+//                           gnn_model.hpp; absent: none)
 //   /normalisation    datasets input_mean (4), input_std (4), output_mean (1), output_std (1)
 //   /weights          one dataset per tensor, named as the PyTorch module's parameters:
 //                     encoder.0.weight (width x 4), encoder.0.bias, encoder.2.*, layers.L.norm.weight,

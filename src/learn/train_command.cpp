@@ -49,6 +49,7 @@ Errors evaluate(GnnNetwork& net, const std::vector<FrameSample>& frames, const G
     const torch::Tensor q = net->forward(s.inputs, s.graph);
     e.loss += weighted_loss(q, s).item<double>();
     torch::Tensor p = q * z.output_std + z.output_mean;
+    if (net->arch.frame_pressure_scale) p = p * s.pressure_scale;
     if (net->arch.predict_increment) p = p + s.previous_raw;
     const double de = ((p - s.target_raw).square() * s.interior).sum().item<double>();
     const double dr = (s.target_raw.square() * s.interior).sum().item<double>();
@@ -78,7 +79,7 @@ std::string fingerprint(const TrainOptions& o, const std::vector<DatasetInfo>& i
     metadata += read_text_file(infos[d].dir / "metadata.json");
   }
   return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}", metadata, o.epochs, o.arch.width, o.arch.layers, o.arch.decoder_width,
-                     o.arch.r0_over_dx, o.arch.normalised_aggregation + 2 * o.arch.predict_increment, o.learning_rate, o.lr_step, o.lr_decay, o.batch_frames,
+                     o.arch.r0_over_dx, o.arch.normalised_aggregation + 2 * o.arch.predict_increment + 4 * o.arch.frame_pressure_scale, o.learning_rate, o.lr_step, o.lr_decay, o.batch_frames,
                      o.frame_stride) + fmt::format("|{}", o.seed);
 }
 
@@ -100,27 +101,37 @@ std::string dataset_name(const DatasetInfo& info) { return fs::weakly_canonical(
 
 int train(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
   const auto t_load = clock_type::now();
-  const GnnNormalisation z = training_normalisation(infos, o.arch);
-  const bool several = infos.size() > 1;
+  GnnNormalisation z = training_normalisation(infos, o.arch);
+  const bool several = infos.size() > 1, scaled = o.arch.frame_pressure_scale;
+  // A model with the frame's pressure scale is standardised over its scaled training frames: they
+  // are loaded with those statistics unit, then standardised once their sums are in.
+  if (scaled) z = ScaledMoments{}.normalisation(z);
+  ScaledMoments scaled_moments;
   std::vector<FrameSample> train_frames, test_frames;
   std::vector<std::size_t> train_counts, test_counts;
-  for (std::size_t d = 0; d < infos.size(); ++d) {
-    const DatasetInfo& info = infos[d];
-    auto loading = [&](const char* split) {
-      return [&, split](std::size_t done, std::size_t total) {
+  for (const std::string split : {"train", "test"}) {
+    if (split == "test" && scaled) {
+      const GnnNormalisation unit = z;
+      z = scaled_moments.normalisation(z);
+      restandardise_scaled(train_frames, unit, z);
+    }
+    for (std::size_t d = 0; d < infos.size(); ++d) {
+      const DatasetInfo& info = infos[d];
+      auto loading = [&](std::size_t done, std::size_t total) {
         if (!o.quiet && (done == total || done % 10 == 0))
           fmt::print(stderr, "loading {}{}: {}/{} trajectories\n", several ? dataset_name(info) + " " : "", split, done, total);
       };
-    };
-    // Several datasets: each one's squared error in units of its own target's standard deviation.
-    const float scale = several ? std::pow(z.output_std / training_normalisation(info, o.arch).output_std, 2.0f) : 0.0f;
-    const int index = static_cast<int>(d);
-    auto train_part = load_split(info, "train", info.train_groups, o.arch, z, o.frame_stride, index, scale, loading("train"));
-    auto test_part = load_split(info, "test", info.test_groups, o.arch, z, o.frame_stride, index, scale, loading("test"));
-    if (train_part.empty() || test_part.empty()) throw std::runtime_error(info.dir.string() + ": the dataset has no train or no test frames");
-    train_counts.push_back(train_part.size()), test_counts.push_back(test_part.size());
-    for (auto& f : train_part) train_frames.push_back(std::move(f));
-    for (auto& f : test_part) test_frames.push_back(std::move(f));
+      // Several datasets, unscaled: each one's squared error in units of its own target's standard
+      // deviation. (The frame's pressure scale already brings them to the same units.)
+      const float scale =
+          several && !scaled ? std::pow(z.output_std / training_normalisation(info, o.arch).output_std, 2.0f) : 0.0f;
+      const bool train = split == "train";
+      auto part = load_split(info, split, train ? info.train_groups : info.test_groups, o.arch, z, o.frame_stride,
+                             static_cast<int>(d), scale, loading, train && scaled ? &scaled_moments : nullptr);
+      if (part.empty()) throw std::runtime_error(info.dir.string() + ": the dataset has no " + split + " frames");
+      (train ? train_counts : test_counts).push_back(part.size());
+      for (auto& f : part) (train ? train_frames : test_frames).push_back(std::move(f));
+    }
   }
   std::size_t outliers = 0;
   for (const auto* set : {&train_frames, &test_frames})
@@ -244,7 +255,8 @@ int train(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
                       {"dt", infos[d].dt}, {"frame_interval", infos[d].frame_interval}, {"train_frames", train_counts[d]},
                       {"test_frames", test_counts[d]}});
     data["datasets"] = list;
-    data["loss"] = "each dataset's squared errors in units of its own target's standard deviation; normalisation pooled over the datasets";
+    data["loss"] = scaled ? "each frame in units of its own pressure scale; normalisation over the scaled training frames of all the datasets"
+                          : "each dataset's squared errors in units of its own target's standard deviation; normalisation pooled over the datasets";
   }
   data["frame_stride"] = o.frame_stride;
   data["train_frames"] = train_frames.size();

@@ -1,5 +1,7 @@
 #include "learn/training_data.hpp"
 
+#include <algorithm>
+
 #include "dataset/trajectory.hpp"
 #include "io/hdf5_file.hpp"
 
@@ -12,13 +14,24 @@ float wall_loss_weight(bool free_surface, double wall_distance, double dx) {
   return 1.0f;
 }
 
+GnnNormalisation ScaledMoments::normalisation(GnnNormalisation z) const {
+  auto set = [](const RunningMoments& m, float& mean, float& sd) {
+    mean = static_cast<float>(m.mean()), sd = std::max(static_cast<float>(m.std()), 1e-12f);
+  };
+  set(gamma, z.input_mean[2], z.input_std[2]);
+  set(p_previous, z.input_mean[3], z.input_std[3]);
+  set(target, z.output_mean, z.output_std);
+  return z;
+}
+
 std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& split, const std::vector<std::string>& groups,
                                     const GnnArchitecture& arch, const GnnNormalisation& z, int stride, int dataset, float loss_scale,
-                                    const std::function<void(std::size_t, std::size_t)>& progress) {
+                                    const std::function<void(std::size_t, std::size_t)>& progress, ScaledMoments* scaled) {
   const Hdf5Location file = open_hdf5_file((info.dir / (split + ".h5")).string());
   const double r0 = arch.r0_over_dx * info.dx;
   std::vector<FrameSample> out;
   GnnGraph graph;
+  std::vector<float> raw;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const Trajectory t = read_trajectory(file.open_group(groups[g]));
     const auto n = static_cast<std::int64_t>(t.n_fluid);
@@ -33,19 +46,31 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
       s.interior = torch::empty({n});
       float* in = s.inputs.data_ptr<float>();
       const double ps_max = frame_max_hydrostatic(t, f);
+      // The raw inputs, scaled as the solver scales them (the identity for other models).
+      raw.resize(static_cast<std::size_t>(n) * kGnnInputs);
+      for (std::int64_t i = 0; i < n; ++i) {
+        const auto x = t.gnn_inputs(f, static_cast<std::size_t>(i));
+        std::copy(x.begin(), x.end(), raw.begin() + i * kGnnInputs);
+      }
+      s.pressure_scale = apply_gnn_pressure_scale(arch, raw.data(), static_cast<std::size_t>(n), info.dx, ps_max);
+      const double to_scaled = 1.0 / s.pressure_scale;
       for (std::int64_t i = 0; i < n; ++i) {
         const std::size_t k = t.at(f, static_cast<std::size_t>(i));
-        const auto raw = t.gnn_inputs(f, static_cast<std::size_t>(i));
-        for (int c = 0; c < kGnnInputs; ++c) in[i * kGnnInputs + c] = (raw[c] - z.input_mean[c]) / z.input_std[c];
+        for (int c = 0; c < kGnnInputs; ++c) in[i * kGnnInputs + c] = (raw[i * kGnnInputs + c] - z.input_mean[c]) / z.input_std[c];
         const float base = arch.predict_increment ? t.p_previous_dynamic[k] : 0.0f;
-        s.target.data_ptr<float>()[i] = (t.p_dynamic[k] - base - z.output_mean) / z.output_std;
+        const float target = arch.frame_pressure_scale ? static_cast<float>((t.p_dynamic[k] - base) * to_scaled) : t.p_dynamic[k] - base;
+        s.target.data_ptr<float>()[i] = (target - z.output_mean) / z.output_std;
         s.target_raw.data_ptr<float>()[i] = t.p_dynamic[k];
         s.previous_raw.data_ptr<float>()[i] = t.p_previous_dynamic[k];
-        // Outliers (dataset_file.hpp) are neither learnt nor scored.
+        // Outliers (gnn_model.hpp) are neither learnt nor scored.
         const bool outlier = is_outlier_particle(t, f, static_cast<std::size_t>(i), ps_max);
         s.loss_weight.data_ptr<float>()[i] = outlier ? 0.0f : wall_loss_weight(t.free_surface[k] != 0, t.wall_distance[k], info.dx);
         s.interior.data_ptr<float>()[i] = t.free_surface[k] || outlier ? 0.0f : 1.0f;
         s.outliers += outlier ? 1 : 0;
+        if (scaled && !outlier) {
+          scaled->gamma.add(raw[i * kGnnInputs + 2]), scaled->p_previous.add(raw[i * kGnnInputs + 3]);
+          if (!t.free_surface[k]) scaled->target.add(target);
+        }
       }
       if (loss_scale > 0.0f) s.loss_scale = torch::full({n}, loss_scale);
       build_gnn_graph(t.position.data() + t.at(f, 0) * 2, t.n_fluid, r0, arch.normalised_aggregation, graph);
@@ -55,6 +80,21 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
     if (progress) progress(g + 1, groups.size());
   }
   return out;
+}
+
+void restandardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisation& from, const GnnNormalisation& to) {
+  for (auto& s : frames) {
+    float* in = s.inputs.data_ptr<float>();
+    float* target = s.target.data_ptr<float>();
+    const std::int64_t n = s.inputs.size(0);
+    for (std::int64_t i = 0; i < n; ++i) {
+      for (int c = 2; c < 4; ++c) {
+        float& v = in[i * kGnnInputs + c];
+        v = (v * from.input_std[c] + from.input_mean[c] - to.input_mean[c]) / to.input_std[c];
+      }
+      target[i] = (target[i] * from.output_std + from.output_mean - to.output_mean) / to.output_std;
+    }
+  }
 }
 
 FrameSample concatenate(const std::vector<const FrameSample*>& frames) {

@@ -23,8 +23,22 @@ struct FrameSample {
   torch::Tensor target_raw;    // (n) p - p_s [Pa]
   torch::Tensor previous_raw;  // (n) previous p - p_s [Pa] (the persistence baseline)
   torch::Tensor interior;      // (n) float 1 off the free surface (and not an outlier)
-  std::size_t outliers = 0;    // particles left out as pressure outliers (dataset_file.hpp)
+  std::size_t outliers = 0;    // particles left out as pressure outliers (gnn_model.hpp)
+  // The frame's pressure scale s [Pa] for a model with frame_pressure_scale (the inputs gamma and
+  // p_previous - p_s and the target are in units of it, the output is multiplied by it); 1 otherwise.
+  double pressure_scale = 1.0;
   GraphTensors graph;
+};
+
+// A model with frame_pressure_scale is standardised over its scaled training frames: the sums
+// of gamma dx^2 / s and (p_previous - p_s) / s over the fluid particles, and of the target over
+// those off the free surface, outliers left out of all three, as the dataset's statistics are
+// taken (dataset_file.hpp).
+struct ScaledMoments {
+  RunningMoments gamma, p_previous, target;
+  void add(const ScaledMoments& o) { gamma.add(o.gamma), p_previous.add(o.p_previous), target.add(o.target); }
+  // z with the scaled channels' and the output's statistics set from these sums.
+  GnnNormalisation normalisation(GnnNormalisation z) const;
 };
 
 // Eq. (21)'s weight of a fluid particle.
@@ -33,9 +47,15 @@ float wall_loss_weight(bool free_surface, double wall_distance, double dx);
 // Loads `groups` of DIR/<split>.h5, every `stride`-th frame, standardised with `z`;
 // `progress(done, total)` per trajectory. The frames carry `dataset` as their dataset's index and,
 // where loss_scale > 0, that factor on every particle (0: no factor, a dataset trained on alone).
+// With arch.frame_pressure_scale the inputs and target are scaled by each frame's pressure scale
+// before z is applied; `scaled` (if given) receives the sums of the scaled values.
 std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& split, const std::vector<std::string>& groups,
                                     const GnnArchitecture& arch, const GnnNormalisation& z, int stride, int dataset = 0,
-                                    float loss_scale = 0.0f, const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                    float loss_scale = 0.0f, const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                    ScaledMoments* scaled = nullptr);
+// Standardises loaded frames' scaled channels and target from the statistics of `from` (z with
+// the scaled statistics unit, the loading's) to those of `to`.
+void restandardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisation& from, const GnnNormalisation& to);
 
 // Several frames as one batch (block-diagonal graph).
 FrameSample concatenate(const std::vector<const FrameSample*>& frames);

@@ -1,5 +1,7 @@
 #include "pressure/gnn/gnn_model.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace isph {
@@ -21,6 +23,32 @@ void check(const DenseLayer& d, int in, int out, bool bias, const std::string& n
 }
 
 }  // namespace
+
+double gnn_pressure_scale(const float* raw_inputs, std::size_t nodes, double p_s_max) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < nodes; ++i) {
+    const double p = raw_inputs[i * kGnnInputs + 3];
+    if (is_pressure_outlier(p, p_s_max)) continue;
+    sum += p * p;
+    ++count;
+  }
+  const double rms = count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+  const double s = std::max(rms, kGnnPressureScaleFloor * p_s_max);
+  return s > 0.0 ? s : 1.0;
+}
+
+double apply_gnn_pressure_scale(const GnnArchitecture& arch, float* raw_inputs, std::size_t nodes, double dx, double p_s_max) {
+  if (!arch.frame_pressure_scale) return 1.0;
+  const double s = gnn_pressure_scale(raw_inputs, nodes, p_s_max);
+  const double gamma_factor = dx * dx / s, p_factor = 1.0 / s;
+  for (std::size_t i = 0; i < nodes; ++i) {
+    float* f = raw_inputs + i * kGnnInputs;
+    f[2] = static_cast<float>(f[2] * gamma_factor);
+    f[3] = static_cast<float>(f[3] * p_factor);
+  }
+  return s;
+}
 
 GnnModel make_gnn_model_shapes(const GnnArchitecture& a) {
   if (a.width < 1 || a.layers < 0 || a.decoder_width < 1 || !(a.r0_over_dx > 0.0))

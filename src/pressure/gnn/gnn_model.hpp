@@ -9,6 +9,8 @@
 // (plus p_previous - p_s where the architecture predicts the increment).
 // Weight matrices are stored row-major as (out, in), the layout of torch.nn.Linear.weight.
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,11 @@ struct GnnArchitecture {
   // (raw out = p_previous_dynamic + q std + mean): the network starts from the persistence
   // prediction instead of having to carry p_previous through every layer.
   bool predict_increment = false;
+  // The frame's pressure scale taken out (gnn_pressure_scale below): the inputs gamma and
+  // p_previous - p_s are divided by the scale s of the frame they come from, with gamma made a
+  // pressure by dx^2, and the output is multiplied by s. Datasets of different pressure scales (a
+  // dam break's kPa, a solitary wave's tens of Pa) then meet the network in the same units.
+  bool frame_pressure_scale = false;
 };
 
 struct DenseLayer {
@@ -60,6 +67,29 @@ struct GnnModel {
   DenseLayer decoder1, decoder2;
   GnnNormalisation normalisation;
 };
+
+// A pressure the network should neither learn, be judged on nor take its scale from:
+// |p - p_s| above kOutlierHeads times the frame's largest hydrostatic pressure. The PPE solve now
+// and then leaves an isolated particle at an impact with 10^6 to 10^9 Pa (seen in the dam-break
+// sweep at dx = 0.02 m, one particle in ~10^6); such values are artefacts of a nearly empty
+// neighbourhood, not flow, and one of them outweighs every other error of a frame.
+inline constexpr double kOutlierHeads = 20.0;
+inline bool is_pressure_outlier(double p_dynamic, double frame_max_p_s) {
+  return std::abs(p_dynamic) > kOutlierHeads * frame_max_p_s;
+}
+
+// The pressure scale of a frame for a model with frame_pressure_scale: s = the rms of
+// p_previous - p_s (inputs channel 3) over the frame's fluid particles, summed in their order
+// (the outliers left out),
+// and at least kGnnPressureScaleFloor times the frame's largest p_s (frames near rest, whose
+// p_previous - p_s is round-off); 1 Pa where both are zero.
+inline constexpr double kGnnPressureScaleFloor = 1e-3;
+double gnn_pressure_scale(const float* raw_inputs, std::size_t nodes, double p_s_max);
+// For a model with frame_pressure_scale: rewrites the raw inputs of a frame in place, gamma to
+// gamma dx^2 / s and p_previous - p_s to (p_previous - p_s) / s, and returns s, the factor of the
+// network's output in Pa. Returns 1 and leaves the inputs alone for other models. dx: the frame's
+// particle spacing.
+double apply_gnn_pressure_scale(const GnnArchitecture& arch, float* raw_inputs, std::size_t nodes, double dx, double p_s_max);
 
 // A model of the given architecture with all weights zero and unit normalisation (the shapes set).
 GnnModel make_gnn_model_shapes(const GnnArchitecture& arch);

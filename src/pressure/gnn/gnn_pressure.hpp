@@ -28,7 +28,7 @@ class GnnPressure {
 
  private:
   ModelRecord record_;
-  double r0_;
+  double dx_, r0_;
   GnnInference engine_;
   GnnGraph graph_;
   std::vector<float> inputs_, outputs_;
