@@ -21,7 +21,7 @@ case $name in
   dam_break_s31) options=(--epochs 20 --frame-stride 4 --target pressure); families=("$name") ;;
   sloshing_s32) options=(--epochs 8 --frame-stride 4 --target pressure); families=("$name") ;;
   solitary_wave_s33) options=(--epochs 8 --frame-stride 4 --target pressure); families=("$name") ;;
-  three_families) options=(--epochs 8 --frame-stride 4 --target pressure); families=(dam_break_s31 sloshing_s32 solitary_wave_s33) ;;
+  three_families) options=(--epochs 8 --frame-stride 4 --target pressure --pressure-scale frame); families=(dam_break_s31 sloshing_s32 solitary_wave_s33) ;;
   *) echo "error: unknown model '$name' (expected dam_break_s31, sloshing_s32, solitary_wave_s33 or three_families)" >&2; exit 2 ;;
 esac
 ./scripts/build.sh
