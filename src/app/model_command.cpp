@@ -101,7 +101,7 @@ int model_info_command(const std::string& path) {
   else
     fmt::print("output: {} (mean {:.6g}, std {:.6g})\n", kGnnOutputName, z.output_mean, z.output_std);
   if (a.frame_pressure_scale)
-    fmt::print("pressure scale: the frame's, s = rms of p_previous_dynamic over the fluid (at least {:g} of the largest p_s); "
+    fmt::print("pressure scale: the frame's, s = rms of p_previous_dynamic over the fluid, outliers left out (at least {:g} of the largest p_s); "
                "inputs gamma dx^2 / s and p_previous_dynamic / s, output times s (the statistics above are of these)\n",
                kGnnPressureScaleFloor);
   print_json_block("training data", r.training_data);

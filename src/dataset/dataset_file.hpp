@@ -47,7 +47,6 @@ struct MomentSummary {
 struct RunningMoments {
   double n = 0, sum = 0, sum2 = 0;
   void add(double v) { n += 1, sum += v, sum2 += v * v; }
-  void add(const RunningMoments& o) { n += o.n, sum += o.sum, sum2 += o.sum2; }
   double mean() const { return n > 0 ? sum / n : 0.0; }
   double std() const { return n > 1 ? std::sqrt(std::max(sum2 / n - mean() * mean(), 0.0)) : 1.0; }
 };

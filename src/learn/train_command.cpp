@@ -104,7 +104,8 @@ int train(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
   GnnNormalisation z = training_normalisation(infos, o.arch);
   const bool several = infos.size() > 1, scaled = o.arch.frame_pressure_scale;
   // A model with the frame's pressure scale is standardised over its scaled training frames: they
-  // are loaded with those statistics unit, then standardised once their sums are in.
+  // are loaded with unit statistics for the scaled values, then standardised once all the
+  // training frames' sums are in, before the test frames are loaded.
   if (scaled) z = ScaledMoments{}.normalisation(z);
   ScaledMoments scaled_moments;
   std::vector<FrameSample> train_frames, test_frames;

@@ -36,8 +36,8 @@ struct FrameSample {
 // taken (dataset_file.hpp).
 struct ScaledMoments {
   RunningMoments gamma, p_previous, target;
-  void add(const ScaledMoments& o) { gamma.add(o.gamma), p_previous.add(o.p_previous), target.add(o.target); }
-  // z with the scaled channels' and the output's statistics set from these sums.
+  // z with the scaled channels' and the output's statistics set from these sums (no sums: mean 0,
+  // standard deviation 1).
   GnnNormalisation normalisation(GnnNormalisation z) const;
 };
 

@@ -79,10 +79,9 @@ inline bool is_pressure_outlier(double p_dynamic, double frame_max_p_s) {
 }
 
 // The pressure scale of a frame for a model with frame_pressure_scale: s = the rms of
-// p_previous - p_s (inputs channel 3) over the frame's fluid particles, summed in their order
-// (the outliers left out),
-// and at least kGnnPressureScaleFloor times the frame's largest p_s (frames near rest, whose
-// p_previous - p_s is round-off); 1 Pa where both are zero.
+// p_previous - p_s (inputs channel 3) over the frame's fluid particles, outliers left out, summed
+// in their order; at least kGnnPressureScaleFloor times the frame's largest p_s (frames near
+// rest, whose p_previous - p_s is round-off); 1 Pa where both are zero.
 inline constexpr double kGnnPressureScaleFloor = 1e-3;
 double gnn_pressure_scale(const float* raw_inputs, std::size_t nodes, double p_s_max);
 // For a model with frame_pressure_scale: rewrites the raw inputs of a frame in place, gamma to
