@@ -165,6 +165,22 @@ TEST(ModelFile, RoundTripAndClearErrors) {
   const torch::Tensor x = torch::randn({g.nodes, 4});
   EXPECT_EQ(max_abs(again->forward(x, g) - net->forward(x, g)), 0.0);
 
+  // The frame's pressure scale round-trips, and a file written before the option (without the
+  // attribute) reads as a model without it.
+  EXPECT_FALSE(back.model.arch.frame_pressure_scale);
+  r.model.arch.frame_pressure_scale = true;
+  isph::write_model_file(path, r);
+  EXPECT_TRUE(isph::read_model_file(path).model.arch.frame_pressure_scale);
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t a = H5Gopen2(f, "architecture", H5P_DEFAULT);
+    ASSERT_GE(H5Adelete(a, "pressure_scale"), 0);
+    H5Gclose(a);
+    H5Fclose(f);
+  }
+  EXPECT_FALSE(isph::open_hdf5_file(path).open_group("architecture").has_attribute("pressure_scale"));
+  EXPECT_FALSE(isph::read_model_file(path).model.arch.frame_pressure_scale);
+
   auto error_of = [](const std::string& p) {
     try {
       isph::read_model_file(p);
