@@ -55,11 +55,8 @@ struct FramePredictor {
 
   const std::vector<float>& run(const Trajectory& t, std::size_t frame) {
     const std::size_t n = t.n_fluid;
-    inputs.resize(n * kGnnInputs), out.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto x = t.gnn_inputs(frame, i);
-      std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
-    }
+    t.gnn_inputs(frame, inputs);
+    out.resize(n);
     const GnnArchitecture& a = record.model.arch;
     build_gnn_graph(t.position.data() + t.at(frame, 0) * 2, n, a.r0_over_dx * dx, a.normalised_aggregation, graph);
     const double scale = apply_gnn_pressure_scale(a, inputs.data(), n, dx, frame_max_hydrostatic(t, frame));

@@ -12,7 +12,9 @@
 //   p_previous_dynamic (T, N)   the previous step's pressure minus p_s [Pa]
 //   p_dynamic (T, N)            the solved pressure minus p_s [Pa] (the target)
 //   p_s (T, N)                  the hydrostatic reference rho g z [Pa]
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -41,6 +43,14 @@ struct Trajectory {
   std::array<float, kGnnInputs> gnn_inputs(std::size_t frame, std::size_t i) const {
     const std::size_t k = at(frame, i);
     return {u_star[2 * k], u_star[2 * k + 1], gamma[k], p_previous_dynamic[k]};
+  }
+  // The fluid particles' inputs of a frame, row-major (n_fluid x kGnnInputs), into `out`.
+  void gnn_inputs(std::size_t frame, std::vector<float>& out) const {
+    out.resize(n_fluid * kGnnInputs);
+    for (std::size_t i = 0; i < n_fluid; ++i) {
+      const auto x = gnn_inputs(frame, i);
+      std::copy(x.begin(), x.end(), out.begin() + static_cast<std::ptrdiff_t>(i * kGnnInputs));
+    }
   }
 };
 

@@ -112,9 +112,8 @@ int train(const TrainOptions& o, const std::vector<DatasetInfo>& infos) {
   std::vector<std::size_t> train_counts, test_counts;
   for (const std::string split : {"train", "test"}) {
     if (split == "test" && scaled) {
-      const GnnNormalisation unit = z;
       z = scaled_moments.normalisation(z);
-      restandardise_scaled(train_frames, unit, z);
+      standardise_scaled(train_frames, z);
     }
     for (std::size_t d = 0; d < infos.size(); ++d) {
       const DatasetInfo& info = infos[d];

@@ -47,11 +47,7 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
       float* in = s.inputs.data_ptr<float>();
       const double ps_max = frame_max_hydrostatic(t, f);
       // The raw inputs, scaled as the solver scales them (the identity for other models).
-      raw.resize(static_cast<std::size_t>(n) * kGnnInputs);
-      for (std::int64_t i = 0; i < n; ++i) {
-        const auto x = t.gnn_inputs(f, static_cast<std::size_t>(i));
-        std::copy(x.begin(), x.end(), raw.begin() + i * kGnnInputs);
-      }
+      t.gnn_inputs(f, raw);
       s.pressure_scale = apply_gnn_pressure_scale(arch, raw.data(), static_cast<std::size_t>(n), info.dx, ps_max);
       const double to_scaled = 1.0 / s.pressure_scale;
       for (std::int64_t i = 0; i < n; ++i) {
@@ -82,7 +78,7 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
   return out;
 }
 
-void restandardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisation& from, const GnnNormalisation& to) {
+void standardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisation& z) {
   for (auto& s : frames) {
     float* in = s.inputs.data_ptr<float>();
     float* target = s.target.data_ptr<float>();
@@ -90,9 +86,9 @@ void restandardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisati
     for (std::int64_t i = 0; i < n; ++i) {
       for (int c = 2; c < 4; ++c) {
         float& v = in[i * kGnnInputs + c];
-        v = (v * from.input_std[c] + from.input_mean[c] - to.input_mean[c]) / to.input_std[c];
+        v = (v - z.input_mean[c]) / z.input_std[c];
       }
-      target[i] = (target[i] * from.output_std + from.output_mean - to.output_mean) / to.output_std;
+      target[i] = (target[i] - z.output_mean) / z.output_std;
     }
   }
 }

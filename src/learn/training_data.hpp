@@ -53,9 +53,9 @@ std::vector<FrameSample> load_split(const DatasetInfo& info, const std::string& 
                                     const GnnArchitecture& arch, const GnnNormalisation& z, int stride, int dataset = 0,
                                     float loss_scale = 0.0f, const std::function<void(std::size_t, std::size_t)>& progress = {},
                                     ScaledMoments* scaled = nullptr);
-// Standardises loaded frames' scaled channels and target from the statistics of `from` (z with
-// the scaled statistics unit, the loading's) to those of `to`.
-void restandardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisation& from, const GnnNormalisation& to);
+// Standardises the scaled channels and the target of frames loaded with unit statistics for them
+// (ScaledMoments{}.normalisation) with z's.
+void standardise_scaled(std::vector<FrameSample>& frames, const GnnNormalisation& z);
 
 // Several frames as one batch (block-diagonal graph).
 FrameSample concatenate(const std::vector<const FrameSample*>& frames);
