@@ -31,6 +31,7 @@ import argparse
 import os
 import sys
 
+from gauge_reference import read_gauge_reference
 from plotting import np
 
 
@@ -78,14 +79,9 @@ def main():
     reference = {n: probes[n + "_analytical"] for n in names if n + "_analytical" in names}
     if args.reference:
         try:
-            ref = np.genfromtxt(args.reference, delimiter=",", names=True)
-        except OSError as e:
+            ref = read_gauge_reference(args.reference, cover=(probes["time"][0], probes["time"][-1]))
+        except ValueError as e:
             sys.exit(f"error: --reference: {e}")
-        if ref.dtype.names is None or "time" not in ref.dtype.names or ref.size < 2:
-            sys.exit(f"error: --reference {args.reference}: needs a header with a time column and at least two rows")
-        if probes["time"][0] < ref["time"][0] - 1e-9 or probes["time"][-1] > ref["time"][-1] + 1e-9:
-            sys.exit(f"error: --reference {args.reference} covers t in [{ref['time'][0]:g}, {ref['time'][-1]:g}] s, "
-                     f"not the run's [{probes['time'][0]:g}, {probes['time'][-1]:g}] s")
         for n in ref.dtype.names:
             if n != "time" and n in names:
                 reference[n] = np.interp(probes["time"], ref["time"], ref[n])

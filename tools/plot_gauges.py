@@ -18,6 +18,7 @@ import json
 import os
 import sys
 
+from gauge_reference import read_gauge_reference
 from plotting import np, plt
 
 
@@ -40,11 +41,9 @@ def compare(runs, out, only, reference=None, window=None):
     if reference:
         path, ref_label = (reference.split("=", 1) + ["reference"])[:2]
         try:
-            ref = np.genfromtxt(path, delimiter=",", names=True)
-        except OSError as e:
+            ref = read_gauge_reference(path)
+        except ValueError as e:
             sys.exit(f"error: --reference: {e}")
-        if ref.dtype.names is None or "time" not in ref.dtype.names:
-            sys.exit(f"error: --reference {path} has no time column")
     names = loaded[0][1].dtype.names
     gauges = [n for n in names if n + "_analytical" in names and (only is None or n == only)]
     if not gauges:
