@@ -59,5 +59,6 @@ add_test(NAME cli_validation_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli
 set_tests_properties(cli_validation_report PROPERTIES TIMEOUT 900 COST 10000)
 add_test(NAME tools_gauge_error_bands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_gauge_error_bands.sh ${CMAKE_SOURCE_DIR}/tools)
 add_test(NAME tools_sloshing_nonlinear COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_sloshing_nonlinear.sh ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/cases $<TARGET_FILE:isph>)
+add_test(NAME tools_sloshing_modes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_sloshing_modes.sh ${CMAKE_SOURCE_DIR}/tools ${CMAKE_SOURCE_DIR}/cases $<TARGET_FILE:isph>)
 add_test(NAME sloshing_nonlinear_solution COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sloshing_nonlinear_solution.sh $<TARGET_FILE:isph> ${CMAKE_SOURCE_DIR}/cases ${CMAKE_SOURCE_DIR}/tools)
 set_tests_properties(sloshing_nonlinear_solution PROPERTIES COST 60)

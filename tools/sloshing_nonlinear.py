@@ -21,8 +21,8 @@ series as the linear reference). The products are dealiased (a grid of (M + 1) N
 wall-to-wall length), the time stepping is the classical fourth-order Runge-Kutta. The motion is
 inviscid: what a particle run adds by viscosity or numerical dissipation shows as a difference.
 
---out writes time and the elevation (m above the still level) at the left wall, the right wall
-and the centre. --compare reads each RUN_DIR/probes.csv and prints, for each wave gauge with an
+--out writes time, the elevation (m above the still level) at the left wall, the right wall
+and the centre, and the first mode's amplitude E_0 (tools/sloshing_modes.py). --compare reads each RUN_DIR/probes.csv and prints, for each wave gauge with an
 analytical (linear) column, the Eq. (23) error rms(num - ref) / max|ref| against the linear
 solution and against this nonlinear one, and the nonlinear solution's own error against the
 linear one (the part of the linear comparison that is physics, not the particle run).
@@ -145,6 +145,10 @@ class SwayingTank:
         """Elevation at the left wall, the right wall and the centre."""
         return self.eta[0], self.eta[self.n], self.eta[self.n // 2]
 
+    def first_mode(self):
+        """E_0 = (2 / L) integral over [0, L] of eta sin(pi (x - L/2) / L) dx: minus the cos(pi x / L) coefficient."""
+        return -2.0 * np.fft.rfft(self.eta)[1].real / self.nx
+
 
 def natural_frequency(length, depth, g=G):
     k = math.pi / length
@@ -152,16 +156,16 @@ def natural_frequency(length, depth, g=G):
 
 
 def solve(length, depth, amplitude, omega, end, order, modes, dt, g=G, progress=None):
-    """Times and gauge elevations (left wall, right wall, centre) every dt up to end."""
+    """Times, gauge elevations (left wall, right wall, centre) and the first mode's amplitude every dt up to end."""
     if not (dt > 0 and end > 0):
         raise ValueError("dt and end must be positive")
     tank = SwayingTank(length, depth, amplitude, omega, order, modes, g)
     steps = int(math.ceil(end / dt - 1e-9))
-    out = np.empty((steps + 1, 4))
-    out[0] = (0.0, *tank.gauges())
+    out = np.empty((steps + 1, 5))
+    out[0] = (0.0, *tank.gauges(), tank.first_mode())
     for i in range(1, steps + 1):
         tank.step(dt)
-        out[i] = (tank.t, *tank.gauges())
+        out[i] = (tank.t, *tank.gauges(), tank.first_mode())
         if not np.all(np.isfinite(out[i])):
             raise RuntimeError(f"the HOS solution diverged at t = {tank.t:.3f} s")
         if progress and i % max(1, steps // 10) == 0:
@@ -228,7 +232,7 @@ def main():
     parser.add_argument("--order", type=int, default=4, help="HOS order M (1: linear)")
     parser.add_argument("--modes", type=int, default=128, help="cosine modes kept, wall to wall")
     parser.add_argument("--dt", type=float, default=0.001)
-    parser.add_argument("--out", help="CSV of time and the three gauges")
+    parser.add_argument("--out", help="CSV of time, the three gauges and the first mode")
     parser.add_argument("--compare", metavar="RUN_DIR", nargs="+", help="runs of the case to compare")
     parser.add_argument("--gauge", action="append", help="a gauge of --compare (default: those with an analytical column)")
     args = parser.parse_args()
@@ -248,7 +252,7 @@ def main():
         ref = solve(L, d, a, omega, end, args.order, args.modes, args.dt, g, progress=bar)
         if args.out:
             tmp = args.out + ".tmp"
-            np.savetxt(tmp, ref, delimiter=",", header="time,left_wall,right_wall,centre", comments="", fmt="%.10g")
+            np.savetxt(tmp, ref, delimiter=",", header="time,left_wall,right_wall,centre,first_mode", comments="", fmt="%.10g")
             os.replace(tmp, args.out)
         for run in args.compare or []:
             compare(run, ref, args.gauge)
