@@ -111,12 +111,12 @@ def main():
         rows = [("linear solution", tl, linear_first_mode(tl, L, d, a, omega, g)),
                 ("nonlinear solution", ref_t, ref_e)] + [(os.path.basename(os.path.normpath(run)), r[:, 0], r[:, 1]) for run, r in runs]
         print(f"First sloshing mode E_0: free part's frequency over omega_1 = {w1:.4f} rad/s (fitted over t >= {START} s),")
-        print(f"forced (F) and free (G) amplitudes in mm, over beat periods of {beat:.2f} s:")
-        print("  " + f"{'':24s} {'free freq.':>10s}" + "".join(f"   [{t0:5.2f}, {t1:5.2f}] s F / G" for t0, t1 in windows))
+        print(f"forced (F) and free (G) amplitudes in mm (4 digits), over beat periods of {beat:.2f} s:")
+        print("  " + f"{'':28s} {'free freq.':>10s}" + "".join(f"   [{t0:5.2f}, {t1:5.2f}] s F / G" for t0, t1 in windows))
         for name, t, e in rows:
             wf = free_frequency(t, e, omega, w1)
-            cells = "".join(f"   {1e3 * f:12.2f} / {1e3 * gg:6.2f}" for f, gg in (fit(t, e, omega, wf, t0, t1) for t0, t1 in windows))
-            print(f"  {name[:24]:24s} {wf / w1:10.4f}{cells}")
+            cells = "".join(f"   {1e3 * f:12.4g} / {1e3 * gg:6.4g}" for f, gg in (fit(t, e, omega, wf, t0, t1) for t0, t1 in windows))
+            print(f"  {name[:28]:28s} {wf / w1:10.4f}{cells}")
     except (ValueError, RuntimeError, OSError, KeyError, tomllib.TOMLDecodeError) as e:
         print(f"sloshing_modes.py: {e}", file=sys.stderr)
         return 2
