@@ -71,3 +71,25 @@ TEST(CaseConfig, BadValuesAreNamed) {
   EXPECT_NE(error_of("[case\nkind = 1").find("malformed TOML"), std::string::npos);
   EXPECT_NE(error_of(kCase, {"fluid.turbulence=\"les\""}).find("fluid.turbulence"), std::string::npos);
 }
+
+// solver.density_relaxation_time tau gives the density-error share as alpha = dt / tau, so that
+// the share corrected per second, alpha / dt, is the same at every dx; a --set of solver.alpha
+// replaces the file's tau (and the other way round); both in the file is refused.
+TEST(CaseConfig, DensityRelaxationTimeKeepsTheShareASecond) {
+  const isph::CaseConfig fine = isph::parse_case(kCase, "case.toml", {"solver.density_relaxation_time=0.02"});
+  const isph::CaseConfig coarse = isph::parse_case(kCase, "case.toml", {"solver.density_relaxation_time=0.02", "resolution.dx=0.02"});
+  EXPECT_DOUBLE_EQ(fine.density_error_share(), 0.05);    // dt = 0.001 s
+  EXPECT_DOUBLE_EQ(coarse.density_error_share(), 0.1);   // dt = 0.002 s
+  EXPECT_DOUBLE_EQ(fine.density_error_share() / fine.time_step(), coarse.density_error_share() / coarse.time_step());
+  EXPECT_DOUBLE_EQ(isph::parse_case(kCase, "case.toml", {"solver.alpha=0.03"}).density_error_share(), 0.03);
+  EXPECT_DOUBLE_EQ(isph::parse_case(kCase, "case.toml", {"solver.density_relaxation_time=0.0001"}).density_error_share(), 1.0);
+
+  std::string with_time = kCase + "[solver]\ndensity_relaxation_time = 0.02\n";
+  EXPECT_DOUBLE_EQ(isph::parse_case(with_time, "case.toml", {"solver.alpha=0.01"}).density_error_share(), 0.01);
+  std::string with_alpha = kCase + "[solver]\nalpha = 0.3\n";
+  EXPECT_DOUBLE_EQ(isph::parse_case(with_alpha, "case.toml", {"solver.density_relaxation_time=0.02"}).density_error_share(), 0.05);
+  const std::string both = error_of(kCase + "[solver]\nalpha = 0.1\ndensity_relaxation_time = 0.02\n");
+  EXPECT_NE(both.find("not both"), std::string::npos) << both;
+  const std::string negative = error_of(kCase, {"solver.density_relaxation_time=-1"});
+  EXPECT_NE(negative.find("solver.density_relaxation_time"), std::string::npos) << negative;
+}

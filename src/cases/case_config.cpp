@@ -134,6 +134,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.tolerance", c.tolerance);
   get(r, root, "solver.max_iterations", c.max_iterations);
   get(r, root, "solver.alpha", c.alpha);
+  get(r, root, "solver.density_relaxation_time", c.density_relaxation_time);
   get(r, root, "solver.surface_blend", c.surface_blend);
   get(r, root, "solver.surface_pressure", c.surface_pressure);
   get(r, root, "solver.wall_normal_velocity", c.wall_normal_velocity);
@@ -236,6 +237,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (!(c.tolerance > 0.0 && c.tolerance < 1.0)) r.fail("solver.tolerance", r.where(root, "solver.tolerance"), "must lie in (0, 1)");
   if (c.max_iterations <= 0) r.fail("solver.max_iterations", r.where(root, "solver.max_iterations"), "must be positive");
   if (!(c.alpha >= 0.0 && c.alpha <= 1.0)) r.fail("solver.alpha", r.where(root, "solver.alpha"), "must lie in [0, 1]");
+  if (!(c.density_relaxation_time >= 0.0) || !std::isfinite(c.density_relaxation_time))
+    r.fail("solver.density_relaxation_time", r.where(root, "solver.density_relaxation_time"),
+           fmt::format("must be positive, or 0 for solver.alpha (got {})", c.density_relaxation_time));
   if (!(c.surface_blend >= 0.0 && c.surface_blend <= 0.1))
     r.fail("solver.surface_blend", r.where(root, "solver.surface_blend"),
            fmt::format("must lie in [0, 0.1], a band of density ratios above the free-surface threshold 0.9 (got {})", c.surface_blend));
@@ -539,6 +543,14 @@ CaseConfig parse_case(const std::string& text, const std::string& source, const 
   std::set<std::string> overridden;
   for (const auto& o : overrides) schema::apply_override(root, o, overridden);
   const Reader r(source, overridden);
+  // solver.alpha and solver.density_relaxation_time give the density-error share two ways: a
+  // --set of one replaces the case file's other; both in the file (or both set) is an error.
+  if (toml::table* solver = root["solver"].as_table(); solver && solver->contains("alpha") && solver->contains("density_relaxation_time")) {
+    const bool set_alpha = overridden.count("solver.alpha") > 0, set_time = overridden.count("solver.density_relaxation_time") > 0;
+    if (set_alpha != set_time) solver->erase(set_alpha ? "density_relaxation_time" : "alpha");
+    else r.fail("solver.density_relaxation_time", r.where(root, "solver.density_relaxation_time"),
+                "give solver.alpha or solver.density_relaxation_time, not both");
+  }
 
   const std::vector<std::string> sections = check_sections(r, root);
   CaseConfig c;

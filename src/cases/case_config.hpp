@@ -3,6 +3,7 @@
 // schema in case_schema.cpp, which also says which keys each case kind takes: unknown keys, keys
 // of another kind, wrong types and impossible values are reported as a CaseError naming the key
 // and, where known, the line.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -128,6 +129,13 @@ struct CaseConfig {
   double tolerance = 1e-6;
   int max_iterations = 2000;
   double alpha = 0.01;
+  // [s] The density-error share given as a relaxation time tau instead: alpha = dt / tau (at most
+  // 1), so that the share of the density error corrected per second, alpha / dt, stays the same
+  // when dx and with it dt change. 0: solver.alpha itself.
+  double density_relaxation_time = 0.0;
+  double density_error_share() const {
+    return density_relaxation_time > 0.0 ? std::min(1.0, time_step() / density_relaxation_time) : alpha;
+  }
   // The density error in the source is measured against the density ratio a particle at its
   // distance from the free surface has at rest (the kernel sum of a lattice cut by a flat
   // surface), instead of against 1; false: against 1 everywhere.

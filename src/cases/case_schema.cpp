@@ -119,6 +119,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "tolerance", Type::number, kAll, 0},
       {"solver", "max_iterations", Type::integer, kAll, 0},
       {"solver", "alpha", Type::number, kAll, 0},
+      {"solver", "density_relaxation_time", Type::number, kAll, 0},
       {"solver", "surface_density_reference", Type::boolean, kAll, 0},
       {"solver", "dry_walls", Type::string, kAll, 0},
       {"solver", "surface_blend", Type::number, kAll, 0},

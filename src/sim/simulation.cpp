@@ -200,7 +200,7 @@ StepReport Simulation::step() {
     }
     timings_.operators += seconds_since(t0);
     const double* laplacian = cq_scheme_ ? cq_.laplacian_coefficients().data() : nullptr;
-    PpeInputs in{P, pairs_, laplacian, ops_, div, dt, config_.alpha, 0.0, gy};
+    PpeInputs in{P, pairs_, laplacian, ops_, div, dt, config_.density_error_share(), 0.0, gy};
     if (config_.wall_normal_velocity > 0.0) {
       in.normal_velocity_share = config_.wall_normal_velocity;
       in.u_star = us_.data();
