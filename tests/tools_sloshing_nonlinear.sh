@@ -90,6 +90,10 @@ else
   rc=$?; [ "$rc" = 2 ] || { echo "exit $rc, expected 2"; exit 1; }
 fi
 grep -q 'not a sloshing case' "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+# A flag given beside --case replaces the case's value: the same file as the tank given by flags.
+/usr/bin/python3 "$tools/sloshing_nonlinear.py" --case "$cases/sloshing_zhang_s32.toml" --amplitude 0.005 --end 0.3 --out "$work/flag.csv" 2> /dev/null
+/usr/bin/python3 "$tools/sloshing_nonlinear.py" --length 1 --depth 0.5 --amplitude 0.005 --omega-ratio 0.8 --end 0.3 --out "$work/bare.csv" 2> /dev/null
+cmp "$work/flag.csv" "$work/bare.csv" || { echo "--amplitude beside --case was not used"; exit 1; }
 mkdir -p "$work/run"
 /usr/bin/python3 - "$work/linear.csv" "$work/run/probes.csv" <<'PY'
 import sys

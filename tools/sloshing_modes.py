@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The swaying tank's first sloshing mode in a particle run, against the linear and the nonlinear solution.
 
-usage: sloshing_modes.py RUN_DIR [RUN_DIR ...] --case TOML [--reference CSV]
+usage: sloshing_modes.py RUN_DIR [RUN_DIR ...] --case TOML [--amplitude A] [--reference CSV]
 
 The surface elevation of the tank is a sum of modes, eta = sum_n E_n(t) sin(k_n (x - L/2)) for
 the antisymmetric ones (src/analysis/sloshing_linear.hpp). The first one's amplitude is the

@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Fully nonlinear potential-flow reference for the swaying-tank sloshing case.
 
-usage: sloshing_nonlinear.py [--case TOML | --length L --depth D --amplitude A --omega-ratio R]
+usage: sloshing_nonlinear.py [--case TOML] [--length L --depth D --amplitude A --omega-ratio R]
                              [--end T] [--order M] [--modes N] [--dt DT] [--out CSV]
                              [--compare RUN_DIR [RUN_DIR ...] [--gauge NAME ...]]
 
-Solves the sloshing of the case's rectangular tank, swaying as X(t) = a sin(omega t) from an
+Without --case all four of --length, --depth, --amplitude and --omega-ratio are needed; with
+it, those given replace the case's values. Solves the sloshing of the case's rectangular tank, swaying as X(t) = a sin(omega t) from an
 impulsive start (the start of the linear solution, src/analysis/sloshing_linear.hpp, and of the
 particle run), with the higher-order spectral (HOS) method of West et al. (1987, J. Geophys.
 Res. 92, 11803) and Dommermuth & Yue (1987, J. Fluid Mech. 184, 267), in the tank's frame:
@@ -22,8 +23,8 @@ wall-to-wall length), the time stepping is the classical fourth-order Runge-Kutt
 inviscid: what a particle run adds by viscosity or numerical dissipation shows as a difference.
 
 --out writes time, the elevation (m above the still level) at the left wall, the right wall
-and the centre, and the first mode's amplitude E_0 (tools/sloshing_modes.py). --compare reads each RUN_DIR/probes.csv and prints, for each wave gauge with an
-analytical (linear) column, the Eq. (23) error rms(num - ref) / max|ref| against the linear
+and the centre, and the first mode's amplitude E_0 (tools/sloshing_modes.py). --compare reads
+each RUN_DIR/probes.csv and prints, for each wave gauge with an analytical (linear) column, the Eq. (23) error rms(num - ref) / max|ref| against the linear
 solution and against this nonlinear one, and the nonlinear solution's own error against the
 linear one (the part of the linear comparison that is physics, not the particle run).
 Run with Debian's interpreter (/usr/bin/python3), which sees python3-numpy.
@@ -237,8 +238,13 @@ def main():
     parser.add_argument("--gauge", action="append", help="a gauge of --compare (default: those with an analytical column)")
     args = parser.parse_args()
     try:
-        if args.case:
+        if args.case:  # the flags given beside it replace the case's values
             L, d, a, omega, g, end = case_parameters(args.case)
+            L = args.length if args.length is not None else L
+            d = args.depth if args.depth is not None else d
+            a = args.amplitude if args.amplitude is not None else a
+            if args.omega_ratio is not None:
+                omega = args.omega_ratio * natural_frequency(L, d, g)
         else:
             L, d, a, r, g, end = args.length, args.depth, args.amplitude, args.omega_ratio, G, None
             if None in (L, d, a, r):
