@@ -61,12 +61,17 @@ def linear_first_mode(t, L, d, a, omega, g):
     return b * a * w1 ** 2 / (g * (w1 ** 2 - omega ** 2)) * (omega ** 2 * np.sin(omega * t) - omega * w1 * np.sin(w1 * t))
 
 
+def least_squares(t, e, omega, w_free):
+    """Coefficients of cos and sin at omega and at w_free that fit e(t) best, and the residual's sum of squares."""
+    A = np.stack([np.cos(omega * t), np.sin(omega * t), np.cos(w_free * t), np.sin(w_free * t)], 1)
+    c, *_ = np.linalg.lstsq(A, e, rcond=None)
+    return c, float(np.sum((A @ c - e) ** 2))
+
+
 def fit(t, e, omega, w_free, t0, t1):
     """Amplitudes of the forced and the free part over [t0, t1]."""
     m = (t >= t0) & (t <= t1)
-    t, e = t[m], e[m]
-    A = np.stack([np.cos(omega * t), np.sin(omega * t), np.cos(w_free * t), np.sin(w_free * t)], 1)
-    c, *_ = np.linalg.lstsq(A, e, rcond=None)
+    c, _ = least_squares(t[m], e[m], omega, w_free)
     return math.hypot(c[0], c[1]), math.hypot(c[2], c[3])
 
 
@@ -75,9 +80,7 @@ def free_frequency(t, e, omega, w1):
     m = t >= START
     best = None
     for w in np.linspace(0.97 * w1, 1.03 * w1, 1201):
-        A = np.stack([np.cos(omega * t[m]), np.sin(omega * t[m]), np.cos(w * t[m]), np.sin(w * t[m])], 1)
-        c, *_ = np.linalg.lstsq(A, e[m], rcond=None)
-        r = float(np.sum((A @ c - e[m]) ** 2))
+        _, r = least_squares(t[m], e[m], omega, w)
         if best is None or r < best[0]:
             best = (r, w)
     return best[1]
@@ -91,7 +94,7 @@ def main():
     parser.add_argument("--reference", metavar="CSV", help="tools/sloshing_nonlinear.py --out of the same case")
     args = parser.parse_args()
     try:
-        L, d, a, omega, g, end = sloshing_nonlinear.case_parameters(args.case)
+        L, d, a, omega, g, _ = sloshing_nonlinear.case_parameters(args.case)
         if args.amplitude is not None:
             a = args.amplitude
         w1 = sloshing_nonlinear.natural_frequency(L, d, g)
