@@ -19,7 +19,6 @@ namespace isph::test {
 struct FlatTank {
   Scene scene;
   Particles P;
-  NeighbourList candidates;
   PairGeometry pairs;
   CubicSpline2D kernel{1.3 * 0.02};
   ConventionalOperators operators{kernel.h()};
@@ -33,9 +32,8 @@ inline void build(FlatTank& t) {
   t.P = full;
   const double radius = t.kernel.support() + 0.5 * full.dx;
   NeighbourSearch search(t.scene.grid(), radius);
-  search.bin(t.P);
-  search.build(t.P, radius, t.candidates);
-  t.pairs.compute(t.P, t.candidates, t.kernel);
+  search.build(t.P, radius);
+  t.pairs.compute(t.P, search, t.kernel);
   FreeSurfaceDetector().detect(t.P, t.pairs, t.kernel, lattice_kernel_sum(t.kernel, full.dx));
   t.operators.laplacian_coefficients(OperatorContext{t.P, t.pairs}, t.laplacian);
   // A small divergence everywhere, so that the right-hand side is not zero.

@@ -1,6 +1,7 @@
 // The searches find what a brute-force search finds: the cell-linked-list search its candidate
-// pairs, the pair geometry the pairs inside the kernel support, and the hydrostatic reference each
-// particle's nearest free-surface particle.
+// pairs, the pair geometry the pairs inside the kernel support after the particles have moved
+// (less than half the skin), and the hydrostatic reference each particle's nearest free-surface
+// particle.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 #include <omp.h>
 
@@ -29,9 +31,9 @@ TEST(NeighbourSearch, EqualsBruteForceOnRandomParticles) {
   P.x[0] = -0.3; P.y[0] = 0.9; P.x[1] = 1.4; P.y[1] = 0.95;
   const double radius = 0.031;
   isph::NeighbourSearch search({-0.05, -0.05, 1.05, 0.7}, radius);
-  isph::NeighbourList list;
-  search.bin(P);
-  search.build(P, radius, list);
+  search.build(P, radius);
+  ASSERT_TRUE(search.built());
+  const auto any = [](double) { return true; };
   for (std::size_t i = 0; i < P.size(); ++i) {
     std::set<std::uint32_t> expected, found;
     for (std::size_t j = 0; j < P.size(); ++j) {
@@ -39,11 +41,14 @@ TEST(NeighbourSearch, EqualsBruteForceOnRandomParticles) {
       const double dx = P.x[i] - P.x[j], dy = P.y[i] - P.y[j];
       if (dx * dx + dy * dy < radius * radius) expected.insert(static_cast<std::uint32_t>(j));
     }
-    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-      EXPECT_TRUE(found.insert(list.index[k]).second) << "duplicate neighbour of " << i;
-    }
+    search.for_each_candidate_of(i, P.x.data(), P.y.data(), any, [&](std::uint32_t j, double) {
+      EXPECT_TRUE(found.insert(j).second) << "duplicate neighbour of " << i;
+    });
     ASSERT_EQ(found, expected) << "particle " << i;
+    ASSERT_EQ(search.candidate_offset()[i + 1] - search.candidate_offset()[i], expected.size()) << "particle " << i;
   }
+  search.bin(P);  // a point query's bins are not a build's
+  EXPECT_FALSE(search.built());
 }
 
 TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrderOnEveryThreadCount) {
@@ -56,26 +61,43 @@ TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrderOnEveryThreadCo
     for (int i = 0; i < 60; ++i) P.add((i + 0.5 + u(rng)) * 0.01, (j + 0.5 + u(rng)) * 0.01, isph::ParticleKind::fluid);
   for (int i = 0; i < 60; ++i) P.add((i + 0.5) * 0.01, -0.005, isph::ParticleKind::wall);
   const isph::CubicSpline2D kernel(0.013);
-  const double radius = kernel.support() + 0.005;  // with a skin, as in the time loop
+  const double skin = 0.005;
+  const double radius = kernel.support() + skin;  // with a skin, as in the time loop
   isph::NeighbourSearch search({-0.02, -0.02, 0.62, 0.42}, radius);
-  isph::NeighbourList candidates;
-  search.bin(P);
-  search.build(P, radius, candidates);
+  search.build(P, radius);
+  // The candidates at the build, in the build's order (the cells', then the indices').
+  std::vector<std::vector<std::uint32_t>> candidates(P.size());
+  const auto any = [](double) { return true; };
+  for (std::size_t i = 0; i < P.size(); ++i)
+    search.for_each_candidate_of(i, P.x.data(), P.y.data(), any,
+                                 [&](std::uint32_t j, double) { candidates[i].push_back(j); });
+  // The fluid then moves by up to just under half the skin, as it may between two builds.
+  std::uniform_real_distribution<double> angle(0.0, 6.283185307179586);
+  for (std::size_t i = 0; i < P.n_fluid; ++i) {
+    const double a = angle(rng);
+    P.x[i] += 0.499 * skin * std::cos(a);
+    P.y[i] += 0.499 * skin * std::sin(a);
+  }
   // Each thread packs its block of rows: the layout changes with the thread count, the rows not.
   const int saved_threads = omp_get_max_threads();
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
     isph::PairGeometry pairs;
-    pairs.compute(P, candidates, kernel);
+    pairs.compute(P, search, kernel);
     std::size_t skipped = 0;
     for (std::size_t i = 0; i < P.size(); ++i) {
       std::vector<std::uint32_t> expected;
-      for (std::uint32_t k = candidates.begin(i); k < candidates.end(i); ++k) {
-        const std::uint32_t j = candidates.index[k];
+      for (const std::uint32_t j : candidates[i]) {
         const double r = std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j]);
         if (kernel.value(r) > 0.0) expected.push_back(j);
         else ++skipped;
       }
+      // Every pair inside the support at the moved positions is among the build's candidates.
+      std::size_t inside = 0;
+      for (std::size_t j = 0; j < P.size(); ++j)
+        if (j != i && (P.is_fluid(i) || P.is_fluid(j)) && kernel.value(std::hypot(P.x[i] - P.x[j], P.y[i] - P.y[j])) > 0.0)
+          ++inside;
+      ASSERT_EQ(inside, expected.size()) << "particle " << i;
       const isph::NeighbourList& list = pairs.neighbours;
       ASSERT_EQ(list.count(i), expected.size()) << "particle " << i;
       for (std::uint32_t k = list.begin(i), e = 0; k < list.end(i); ++k, ++e) {
@@ -91,6 +113,9 @@ TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrderOnEveryThreadCo
     EXPECT_GT(skipped, 0u);  // the skin did bring candidates outside the support
   }
   omp_set_num_threads(saved_threads);
+  search.bin(P);
+  isph::PairGeometry pairs;
+  EXPECT_THROW(pairs.compute(P, search, kernel), std::logic_error);  // bins without a build
 }
 
 TEST(WorkArray, GrowsWithHeadroomAndWithoutCopyingWithinIt) {

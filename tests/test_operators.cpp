@@ -19,7 +19,6 @@ namespace {
 
 struct Cloud {
   Particles P;
-  NeighbourList candidates;
   PairGeometry pairs;
   std::vector<char> interior;  // at least one kernel support from the edge of the unit square
   double h = 0.0;
@@ -39,9 +38,8 @@ Cloud make_cloud(int n, double jitter, unsigned seed) {
                                         ParticleKind::fluid);
   const CubicSpline2D kernel(c.h);
   NeighbourSearch search({-dx, -dx, 1.0 + dx, 1.0 + dx}, kernel.support());
-  search.bin(c.P);
-  search.build(c.P, kernel.support(), c.candidates);
-  c.pairs.compute(c.P, c.candidates, kernel);
+  search.build(c.P, kernel.support());
+  c.pairs.compute(c.P, search, kernel);
   const double m = kernel.support();
   for (std::size_t i = 0; i < c.P.size(); ++i)
     c.interior.push_back(c.P.x[i] > m && c.P.x[i] < 1 - m && c.P.y[i] > m && c.P.y[i] < 1 - m);

@@ -28,7 +28,6 @@ namespace {
 
 struct CutTank {
   Particles P;
-  NeighbourList candidates;
   PairGeometry pairs;
   CubicSpline2D kernel{1.3 * 0.02};
   ConventionalOperators operators{kernel.h()};
@@ -52,9 +51,8 @@ void build(CutTank& t) {
   }
   const double radius = t.kernel.support() + 0.5 * dx;
   NeighbourSearch search(scene.grid(), radius);
-  search.bin(t.P);
-  search.build(t.P, radius, t.candidates);
-  t.pairs.compute(t.P, t.candidates, t.kernel);
+  search.build(t.P, radius);
+  t.pairs.compute(t.P, search, t.kernel);
   FreeSurfaceDetector().detect(t.P, t.pairs, t.kernel, lattice_kernel_sum(t.kernel, dx));
   t.divergence.assign(t.P.n_fluid, 0.0);
   for (std::size_t i = 0; i < t.P.n_fluid; ++i) t.divergence[i] = 0.01 * std::sin(37.0 * t.P.x[i] + 11.0 * t.P.y[i]);

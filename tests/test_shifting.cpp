@@ -65,11 +65,9 @@ std::vector<std::array<double, 2>> shifts(const CrowdedTank& t, double B, double
   const CubicSpline2D kernel(1.3 * kDx);
   const double radius = kernel.support() + 0.5 * kDx;
   NeighbourSearch search(t.scene.grid(), radius);
-  NeighbourList candidates;
-  search.bin(P);
-  search.build(P, radius, candidates);
+  search.build(P, radius);
   PairGeometry pairs;
-  pairs.compute(P, candidates, kernel);
+  pairs.compute(P, search, kernel);
   ShiftingParameters params;
   params.pressure_coefficient = B;
   Workspace workspace;

@@ -34,7 +34,6 @@ namespace {
 struct LatticeTank {
   Scene scene;
   Particles P;
-  NeighbourList candidates;
   PairGeometry pairs;
   CubicSpline2D kernel{1.3 * 0.02};
   std::vector<double> wetness;
@@ -59,9 +58,8 @@ LatticeTank make_tank(double slope) {
   for (std::size_t i = full.n_fluid; i < full.size(); ++i) t.P.add(full.x[i], full.y[i], ParticleKind::wall);
   t.list_radius = t.kernel.support() + 0.5 * dx;
   t.search = std::make_unique<NeighbourSearch>(t.scene.grid(), t.list_radius);
-  t.search->bin(t.P);
-  t.search->build(t.P, t.list_radius, t.candidates);
-  t.pairs.compute(t.P, t.candidates, t.kernel);
+  t.search->build(t.P, t.list_radius);
+  t.pairs.compute(t.P, *t.search, t.kernel);
   compute_wall_wetness(t.P, *t.search, t.scene.wall_mirror_x, t.scene.wall_mirror_y, t.wetness);
   t.lattice_sum = lattice_kernel_sum(t.kernel, dx);
   return t;

@@ -24,6 +24,7 @@ int NeighbourSearch::cell_y(double py) const {
 }
 
 void NeighbourSearch::bin(const Particles& particles) {
+  built_ = false;
   const std::size_t n = particles.size();
   cell_of_.resize(n);
   sorted_.resize(n);
@@ -36,44 +37,50 @@ void NeighbourSearch::bin(const Particles& particles) {
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   // Stable placement: particles of a cell keep increasing index order.
-  std::vector<std::uint32_t>& fill = counts_;
-  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void NeighbourSearch::build(const Particles& particles, double radius, NeighbourList& out) {
+void NeighbourSearch::build(const Particles& particles, double radius) {
   if (radius > cell_size_ * (1.0 + 1e-12)) throw std::invalid_argument("search radius exceeds cell size");
-  const std::size_t n = particles.size();
-  const std::size_t nf = particles.n_fluid;
+  bin(particles);
+  const std::size_t n = particles.size(), nf = particles.n_fluid;
+  x_build_.assign(particles.x.begin(), particles.x.end());
+  y_build_.assign(particles.y.begin(), particles.y.end());
+  built_ = true;
   const double r2max = radius * radius;
-  const double* x = particles.x.data();
-  const double* y = particles.y.data();
-  counts_.resize(n);
-  out.offset.resize(n + 1);
-
-  auto visit = [&](std::size_t i, auto&& emit) {
+  const double* x = x_build_.data();
+  const double* y = y_build_.data();
+  mask_offset_.resize(n + 1);
+  mask_offset_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Scan scan;
+    scan_of(cell_of_[i], scan);
+    mask_offset_[i + 1] = mask_offset_[i] + (scan.size() + 63) / 64;
+  }
+  mask_.resize(mask_offset_[n]);
+  offset_.resize(n + 1);
+  offset_[0] = 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
     const bool i_fluid = i < nf;
-    for_each_candidate(x[i], y[i], [&](std::uint32_t j) {
-      if (j == i || (!i_fluid && j >= nf)) return;
-      const double dx = x[i] - x[j], dy = y[i] - y[j];
-      if (dx * dx + dy * dy < r2max) emit(j);
-    });
-  };
-
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    counts_[i] = c;
+    std::uint64_t* word = mask_.data() + mask_offset_[i];
+    std::fill(word, mask_.data() + mask_offset_[i + 1], std::uint64_t{0});
+    Scan scan;
+    scan_of(cell_of_[i], scan);
+    std::uint32_t p = 0, count = 0;
+    for (int r = 0; r < 3; ++r)
+      for (std::uint32_t k = scan.start[r]; k < scan.start[r] + scan.length[r]; ++k, ++p) {
+        const std::uint32_t j = sorted_[k];
+        if (j == i || (!i_fluid && j >= nf)) continue;
+        const double dx = x[i] - x[j], dy = y[i] - y[j];
+        if (dx * dx + dy * dy >= r2max) continue;
+        word[p / 64] |= std::uint64_t{1} << (p % 64);
+        ++count;
+      }
+    offset_[i + 1] = count;
   }
-  out.offset[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] = out.offset[i] + counts_[i];
-  resize_for_overwrite(out.index, out.offset[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = out.offset[i];
-    visit(i, [&](std::uint32_t j) { out.index[k++] = j; });
-  }
+  for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
 }
 
 void NeighbourSearch::fluid_cell_order(std::size_t n_fluid, std::vector<std::uint32_t>& order) const {

@@ -2,46 +2,45 @@
 
 #include <omp.h>
 
+#include <stdexcept>
+
 namespace isph {
 
-void PairGeometry::compute(const Particles& particles, const NeighbourList& candidates,
-                           const CubicSpline2D& kernel) {
+void PairGeometry::compute(const Particles& particles, const NeighbourSearch& built, const CubicSpline2D& kernel) {
+  if (!built.built()) throw std::logic_error("the pairs need a neighbour build");
   kernel_ = &kernel;
   const std::size_t n = particles.size();
-  const std::size_t slots = candidates.offset[n];
+  const std::vector<std::uint32_t>& slot = built.candidate_offset();
+  if (slot.size() != n + 1) throw std::logic_error("the neighbour build is not of these particles");
   neighbours.offset.resize(n + 1);
   neighbours.row_end.resize(n);
-  neighbours.offset[n] = static_cast<std::uint32_t>(slots);
+  neighbours.offset[n] = slot[n];
   // As many slots as the candidates have; each thread packs the pairs of its block of rows from
   // where the block's candidates start, so the slots a block leaves at its end are never written
   // (nor resident).
-  resize_for_overwrite(neighbours.index, slots);
-  resize_for_overwrite(f, slots);
+  resize_for_overwrite(neighbours.index, slot[n]);
+  resize_for_overwrite(f, slot[n]);
   const double* x = particles.x.data();
   const double* y = particles.y.data();
   std::uint32_t* index = neighbours.index.data();
+  const auto inside = [&kernel](double r2) { return kernel.inside_support_squared(r2); };
 #pragma omp parallel
   {
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
-    std::uint32_t o = lo < n ? candidates.offset[lo] : 0;
+    std::uint32_t o = lo < n ? slot[lo] : 0;
     std::vector<double> r;  // one row's |r_ij|, for the kernel's vectorised loop
     for (std::size_t i = lo; i < hi; ++i) {
-      const std::uint32_t b = candidates.offset[i], e = candidates.offset[i + 1];
-      if (r.size() < e - b) r.resize(e - b);
+      const std::uint32_t capacity = slot[i + 1] - slot[i];
+      if (r.size() < capacity) r.resize(capacity);
       neighbours.offset[i] = o;
-      const double xi = x[i], yi = y[i];
       std::uint32_t m = 0;
-      for (std::uint32_t k = b; k < e; ++k) {
-        const std::uint32_t j = candidates.index[k];
-        const double dx = xi - x[j], dy = yi - y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (!kernel.inside_support_squared(r2)) continue;
+      built.for_each_candidate_of(i, x, y, inside, [&](std::uint32_t j, double r2) {
         index[o + m] = j;
         r[m] = std::sqrt(r2);
         ++m;
-      }
+      });
       double* fi = f.data() + o;
       for (std::uint32_t k = 0; k < m; ++k) fi[k] = kernel.gradient_factor_inside_support(r[k]);
       o += m;

@@ -1,7 +1,7 @@
 #pragma once
-// The interacting pairs at the current positions and their kernel gradients. From the candidate
-// list (built with a skin, so that it stays valid for a few steps) compute() keeps, in each row,
-// the candidates inside the kernel support, in their order (`neighbours`, rows packed one after
+// The interacting pairs at the current positions and their kernel gradients. From a neighbour
+// build (with a skin, so that it stays valid for a few steps) compute() keeps, in each row, the
+// candidates inside the kernel support, in their order (`neighbours`, rows packed one after
 // the other within each thread's block of rows, so that a block leaves its unused slots at its
 // end), and for each pair the gradient factor F(r_ij) (grad_i W_ij = F r_ij). Every operator loops
 // over `neighbours` and indexes `f` like it: the candidates outside the support, about a third
@@ -28,7 +28,7 @@ struct PairGeometry {
   NeighbourList neighbours;  // pairs with W > 0
   WorkArray<double> f;       // indexed like neighbours.index
 
-  void compute(const Particles& particles, const NeighbourList& candidates, const CubicSpline2D& kernel);
+  void compute(const Particles& particles, const NeighbourSearch& built, const CubicSpline2D& kernel);
 
   // W of the pair with r_ij = (rx, ry), a pair of `neighbours`.
   double w(double rx, double ry) const { return kernel_->value_inside_support(std::sqrt(rx * rx + ry * ry)); }

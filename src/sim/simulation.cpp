@@ -52,6 +52,7 @@ Simulation::Simulation(const CaseConfig& config)
       skin_(0.5 * config.dx),
       rest_density_(kernel_, config.dx),
       search_(scene_.grid(), kernel_.support() + skin_),
+      probe_search_(scene_.grid(), kernel_.support() + skin_),
       ops_(kernel_.h()),
       cq_(kernel_.h()),
       cq_scheme_(config.scheme == "cq"),
@@ -85,26 +86,25 @@ void Simulation::place_walls(double t) {
 void Simulation::ensure_neighbours(bool allow_reorder) {
   const Particles& P = particles_;
   const std::size_t n = P.size();
-  bool rebuild = force_rebuild_ || x_build_.size() != n;
+  const std::vector<double>& xb = search_.build_x();
+  const std::vector<double>& yb = search_.build_y();
+  bool rebuild = force_rebuild_ || !search_.built() || xb.size() != n;
   if (!rebuild) {
     const double limit2 = 0.25 * skin_ * skin_;
     for (std::size_t i = 0; i < n && !rebuild; ++i) {
-      const double dx = P.x[i] - x_build_[i], dy = P.y[i] - y_build_[i];
+      const double dx = P.x[i] - xb[i], dy = P.y[i] - yb[i];
       rebuild = dx * dx + dy * dy > limit2;
     }
   }
   if (!rebuild) return;
-  search_.bin(particles_);
   if (allow_reorder && clock_.step - clock_.last_reorder_step >= reorder_interval) {
+    search_.bin(particles_);
     search_.fluid_cell_order(particles_.n_fluid, order_);
     particles_.permute_fluid(order_, workspace_.borrow(1, particles_.n_fluid)[0]);
     ppe_.particles_renumbered();
     clock_.last_reorder_step = clock_.step;
-    search_.bin(particles_);
   }
-  search_.build(particles_, kernel_.support() + skin_, candidates_);
-  x_build_ = P.x;
-  y_build_ = P.y;
+  search_.build(particles_, kernel_.support() + skin_);
   force_rebuild_ = false;
 }
 
@@ -113,13 +113,13 @@ void Simulation::compute_pairs(bool allow_reorder) {
   ensure_neighbours(allow_reorder);
   timings_.neighbours += seconds_since(t0);
   t0 = clock_type::now();
-  pairs_.compute(particles_, candidates_, kernel_);
+  pairs_.compute(particles_, search_, kernel_);
   timings_.operators += seconds_since(t0);
 }
 
 const NeighbourSearch& Simulation::search_at_current_positions() {
-  search_.bin(particles_);
-  return search_;
+  probe_search_.bin(particles_);
+  return probe_search_;
 }
 
 void Simulation::restore(const Particles& particles, const SimulationClock& clock, const NeighbourBuildPositions& built) {
@@ -132,10 +132,7 @@ void Simulation::restore(const Particles& particles, const SimulationClock& cloc
   Particles at_build = particles_;
   at_build.x = built.x;
   at_build.y = built.y;
-  search_.bin(at_build);
-  search_.build(at_build, kernel_.support() + skin_, candidates_);
-  x_build_ = built.x;
-  y_build_ = built.y;
+  search_.build(at_build, kernel_.support() + skin_);
 }
 
 StepReport Simulation::step() {

@@ -130,7 +130,7 @@ class Simulation {
 
   // Checkpoint support: the full state, and a way to put it back.
   const SimulationClock& clock() const { return clock_; }
-  NeighbourBuildPositions neighbour_build_positions() const { return {x_build_, y_build_}; }
+  NeighbourBuildPositions neighbour_build_positions() const { return {search_.build_x(), search_.build_y()}; }
   // Puts the state back; the neighbour lists are rebuilt from `built` when it matches the
   // particles (and from the current positions otherwise).
   void restore(const Particles& particles, const SimulationClock& clock, const NeighbourBuildPositions& built);
@@ -167,8 +167,8 @@ class Simulation {
   CubicSpline2D kernel_;
   double dt_, gravity_y_, lattice_sum_, skin_;
   TruncatedLatticeTable rest_density_;  // the density ratio at rest against the depth below the surface
-  NeighbourSearch search_;
-  NeighbourList candidates_;
+  NeighbourSearch search_;        // the neighbour build the pairs come from
+  NeighbourSearch probe_search_;  // the current positions binned for the probes
   PairGeometry pairs_;
   ConventionalOperators ops_;
   QuadraticFitOperators cq_;
@@ -191,7 +191,7 @@ class Simulation {
   static constexpr std::int64_t reorder_interval = 25;
 
   // Scratch, reused every step.
-  std::vector<double> x_build_, y_build_, xn_, yn_, un_, vn_, us_, vs_;
+  std::vector<double> xn_, yn_, un_, vn_, us_, vs_;
   std::vector<double> wall_normal_x_, wall_normal_y_;  // per wall particle, into the fluid
   std::vector<double> p_previous_, p_before_gnn_;
   std::vector<double> wall_wetness_;  // per wall particle
