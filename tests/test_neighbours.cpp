@@ -111,6 +111,14 @@ TEST(PairGeometry, KeepsTheCandidatesInsideTheSupportInTheirOrderOnEveryThreadCo
       ASSERT_LE(list.end(i), list.offset[P.size()]);
     }
     EXPECT_GT(skipped, 0u);  // the skin did bring candidates outside the support
+    // F given back and formed again is the same to the last bit.
+    const std::vector<double> f(pairs.f.begin(), pairs.f.end());
+    pairs.release_gradient_factors();
+    EXPECT_EQ(pairs.f.capacity(), 0u);
+    pairs.restore_gradient_factors(P);
+    for (std::size_t i = 0; i < P.size(); ++i)
+      for (std::uint32_t k = pairs.neighbours.begin(i); k < pairs.neighbours.end(i); ++k)
+        ASSERT_EQ(pairs.f[k], f[k]) << "particle " << i << ", " << threads << " threads";
   }
   omp_set_num_threads(saved_threads);
   search.bin(P);

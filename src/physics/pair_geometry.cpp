@@ -49,4 +49,28 @@ void PairGeometry::compute(const Particles& particles, const NeighbourSearch& bu
   }
 }
 
+void PairGeometry::restore_gradient_factors(const Particles& particles) {
+  const std::size_t n = particles.size();
+  resize_for_overwrite(f, neighbours.offset[n]);
+  const double* x = particles.x.data();
+  const double* y = particles.y.data();
+  const CubicSpline2D& kernel = *kernel_;
+#pragma omp parallel
+  {
+    std::vector<double> r;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t b = neighbours.begin(i), e = neighbours.end(i);
+      if (r.size() < e - b) r.resize(e - b);
+      for (std::uint32_t k = b; k < e; ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        const double dx = x[i] - x[j], dy = y[i] - y[j];
+        r[k - b] = std::sqrt(dx * dx + dy * dy);
+      }
+      double* fi = f.data() + b;
+      for (std::uint32_t k = 0; k < e - b; ++k) fi[k] = kernel.gradient_factor_inside_support(r[k]);
+    }
+  }
+}
+
 }  // namespace isph

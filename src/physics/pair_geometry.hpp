@@ -30,6 +30,12 @@ struct PairGeometry {
 
   void compute(const Particles& particles, const NeighbourSearch& built, const CubicSpline2D& kernel);
 
+  // Frees F's storage for a stage that reads no F and needs the memory (the AMG hierarchy's
+  // build), and forms F again, the same values to the last bit, while the particles have not
+  // moved since compute().
+  void release_gradient_factors() { WorkArray<double>().swap(f); }
+  void restore_gradient_factors(const Particles& particles);
+
   // W of the pair with r_ij = (rx, ry), a pair of `neighbours`.
   double w(double rx, double ry) const { return kernel_->value_inside_support(std::sqrt(rx * rx + ry * ry)); }
 

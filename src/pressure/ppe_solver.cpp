@@ -48,6 +48,7 @@ void PpeSolver::particles_renumbered() {
 }
 
 bool PpeSolver::next_solve_is_fresh() const { return !amg_ || amg_->rebuilds_next(); }
+bool PpeSolver::next_solve_builds_hierarchy() const { return amg_ && amg_->rebuilds_next(); }
 
 void PpeSolver::clamp_fluid_tension(const Particles& particles) {
   const std::size_t rows = system_.rows(), nf = particles.n_fluid;

@@ -72,6 +72,8 @@ class PpeSolver {
   // Whether the next solve starts afresh, with nothing kept from earlier solves but the initial
   // guess (false while AMG reuses a hierarchy): a checkpoint taken then resumes bit for bit.
   bool next_solve_is_fresh() const;
+  // Whether the next solve builds an AMG hierarchy (linear_solver = "amg").
+  bool next_solve_builds_hierarchy() const;
 
   const PpeSystem& system() const { return system_; }
   const PpeSolverParameters& parameters() const { return params_; }

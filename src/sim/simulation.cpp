@@ -1,6 +1,7 @@
 #include "sim/simulation.hpp"
 
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -224,7 +225,23 @@ StepReport Simulation::step() {
     timings_.assembly += ppe_.assemble(in, inputs_only ? PpeContents::network_inputs : PpeContents::whole);
   }
   p_previous_.assign(P.p.begin(), P.p.end());  // for persistence and the training record
+  // A hierarchy's build works about 100 bytes a particle above the rest of the step, and the
+  // pairs' F (about 160) is not read until the solve is done: it is given back for the build
+  // and formed again after it, with the heap's free pages returned on either side, so that the
+  // build takes fresh pages where F was and F takes back those the build let go
+  // (docs/speed.md, "Memory per particle").
+  const bool lend_pairs = config_.pressure == PressureMode::ppe && ppe_.next_solve_builds_hierarchy();
+  if (lend_pairs) {
+    pairs_.release_gradient_factors();
+    malloc_trim(0);
+  }
   solve_pressure(report);
+  if (lend_pairs) {
+    malloc_trim(0);
+    const auto t_f = clock_type::now();
+    pairs_.restore_gradient_factors(P);
+    timings_.operators += seconds_since(t_f);
+  }
   report.pressure_seconds = timings_.pressure() - pressure_start;
   for (std::uint32_t i : ppe_.system().floating_particles()) P.free_surface[i] = 1;
   measure_persistence(report);
