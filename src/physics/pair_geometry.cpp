@@ -6,6 +6,14 @@
 
 namespace isph {
 
+namespace {
+// F of a row's pairs from their distances, in the kernel's vectorised loop; one place, so that a
+// row's F formed again is the same to the last bit.
+void form_gradient_factors(const CubicSpline2D& kernel, const double* r, std::uint32_t m, double* f) {
+  for (std::uint32_t k = 0; k < m; ++k) f[k] = kernel.gradient_factor_inside_support(r[k]);
+}
+}  // namespace
+
 void PairGeometry::compute(const Particles& particles, const NeighbourSearch& built, const CubicSpline2D& kernel) {
   if (!built.built()) throw std::logic_error("the pairs need a neighbour build");
   kernel_ = &kernel;
@@ -41,8 +49,7 @@ void PairGeometry::compute(const Particles& particles, const NeighbourSearch& bu
         r[m] = std::sqrt(r2);
         ++m;
       });
-      double* fi = f.data() + o;
-      for (std::uint32_t k = 0; k < m; ++k) fi[k] = kernel.gradient_factor_inside_support(r[k]);
+      form_gradient_factors(kernel, r.data(), m, f.data() + o);
       o += m;
       neighbours.row_end[i] = o;
     }
@@ -67,8 +74,7 @@ void PairGeometry::restore_gradient_factors(const Particles& particles) {
         const double dx = x[i] - x[j], dy = y[i] - y[j];
         r[k - b] = std::sqrt(dx * dx + dy * dy);
       }
-      double* fi = f.data() + b;
-      for (std::uint32_t k = 0; k < e - b; ++k) fi[k] = kernel.gradient_factor_inside_support(r[k]);
+      form_gradient_factors(kernel, r.data(), e - b, f.data() + b);
     }
   }
 }
