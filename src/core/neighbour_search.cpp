@@ -31,7 +31,7 @@ void NeighbourSearch::bin(const Particles& particles) {
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) {
     // NaN positions clamp to cell 0; the simulation checks for them separately.
-    const std::uint32_t c = static_cast<std::uint32_t>(cell_y(particles.y[i]) * nx_ + cell_x(particles.x[i]));
+    const std::uint32_t c = cell_of(particles.x[i], particles.y[i]);
     cell_of_[i] = c;
     ++cell_start_[c + 1];
   }

@@ -52,7 +52,10 @@ class NeighbourSearch {
   // Calls f(j) for every binned particle j in the cells that can hold points within cell_size of (px, py).
   template <class F>
   void for_each_candidate(double px, double py, F&& f) const {
-    for_each_in_cells_around(cell_x(px), cell_y(py), f);
+    Scan scan;
+    scan_of(cell_of(px, py), scan);
+    for (int r = 0; r < 3; ++r)
+      for (std::uint32_t k = scan.start[r]; k < scan.start[r] + scan.length[r]; ++k) f(sorted_[k]);
   }
 
   // Whether the bins are the last build's (bin() since makes them a point query's).
@@ -90,6 +93,7 @@ class NeighbourSearch {
  private:
   int cell_x(double px) const;
   int cell_y(double py) const;
+  std::uint32_t cell_of(double px, double py) const { return static_cast<std::uint32_t>(cell_y(py) * nx_ + cell_x(px)); }
   // The particles in a cell and the eight around it, in the cells' order: up to three rows of
   // cells, each a range of `sorted_`; a particle's scan position counts through them.
   struct Scan {
@@ -105,14 +109,6 @@ class NeighbourSearch {
       scan.start[r] = cell_start_[row + a0];
       scan.length[r] = cell_start_[row + a1 + 1] - scan.start[r];
     }
-  }
-  template <class F>
-  void for_each_in_cells_around(int cx, int cy, F&& f) const {
-    for (int b = std::max(cy - 1, 0); b <= std::min(cy + 1, ny_ - 1); ++b)
-      for (int a = std::max(cx - 1, 0); a <= std::min(cx + 1, nx_ - 1); ++a) {
-        const std::size_t c = static_cast<std::size_t>(b) * nx_ + a;
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) f(sorted_[k]);
-      }
   }
 
   GridBounds bounds_;

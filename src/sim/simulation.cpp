@@ -229,14 +229,14 @@ StepReport Simulation::step() {
   // pairs' F (about 160) is not read until the solve is done: it is given back for the build
   // and formed again after it, with the heap's free pages returned on either side, so that the
   // build takes fresh pages where F was and F takes back those the build let go
-  // (docs/speed.md, "Memory per particle").
-  const bool lend_pairs = config_.pressure == PressureMode::ppe && ppe_.next_solve_builds_hierarchy();
-  if (lend_pairs) {
+  // (docs/speed.md, "F lent to the AMG hierarchy's build").
+  const bool lend_f = config_.pressure == PressureMode::ppe && ppe_.next_solve_builds_hierarchy();
+  if (lend_f) {
     pairs_.release_gradient_factors();
     malloc_trim(0);
   }
   solve_pressure(report);
-  if (lend_pairs) {
+  if (lend_f) {
     malloc_trim(0);
     const auto t_f = clock_type::now();
     pairs_.restore_gradient_factors(P);
