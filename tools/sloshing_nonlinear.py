@@ -6,7 +6,9 @@ usage: sloshing_nonlinear.py [--case TOML] [--length L --depth D --amplitude A -
                              [--compare RUN_DIR [RUN_DIR ...] [--gauge NAME ...]]
 
 Without --case all four of --length, --depth, --amplitude and --omega-ratio are needed; with
-it, those given replace the case's values. Solves the sloshing of the case's rectangular tank, swaying as X(t) = a sin(omega t) from an
+it, those given replace the case's values.
+
+Solves the sloshing of the case's rectangular tank, swaying as X(t) = a sin(omega t) from an
 impulsive start (the start of the linear solution, src/analysis/sloshing_linear.hpp, and of the
 particle run), with the higher-order spectral (HOS) method of West et al. (1987, J. Geophys.
 Res. 92, 11803) and Dommermuth & Yue (1987, J. Fluid Mech. 184, 267), in the tank's frame:
@@ -24,9 +26,10 @@ inviscid: what a particle run adds by viscosity or numerical dissipation shows a
 
 --out writes time, the elevation (m above the still level) at the left wall, the right wall
 and the centre, and the first mode's amplitude E_0 (tools/sloshing_modes.py). --compare reads
-each RUN_DIR/probes.csv and prints, for each wave gauge with an analytical (linear) column, the Eq. (23) error rms(num - ref) / max|ref| against the linear
-solution and against this nonlinear one, and the nonlinear solution's own error against the
-linear one (the part of the linear comparison that is physics, not the particle run).
+each RUN_DIR/probes.csv and prints, for each wave gauge with an analytical (linear) column, the
+Eq. (23) error rms(num - ref) / max|ref| against the linear solution and against this nonlinear
+one, and the nonlinear solution's own error against the linear one (the part of the linear
+comparison that is physics, not the particle run).
 Run with Debian's interpreter (/usr/bin/python3), which sees python3-numpy.
 """
 import argparse
