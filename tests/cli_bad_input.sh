@@ -31,6 +31,8 @@ expect speed_floor_above_one "solver.shifting_speed_floor: must lie in \[0, 1\]"
 expect wall_term_share_above_one "solver.wall_normal_velocity: must lie in \[0, 1\]" "$base" --set solver.wall_normal_velocity=2
 expect contact_ramp_too_wide "solver.wall_contact_ramp: must lie in \[0, 2\]" "$base" --set solver.wall_contact_ramp=3
 expect contact_distance_below_the_put_back "solver.wall_contact_distance: must lie in \[0.25, 1\]" "$base" --set solver.wall_contact_distance=0.2
+expect zero_smagorinsky "fluid.smagorinsky: must lie in (0, 1\]" "$base" --set fluid.smagorinsky=0
+expect pressure_stage_below_the_midpoint "solver.pressure_stage: must lie in \[0.5, 1\]" "$base" --set solver.pressure_stage=0.3
 expect relaxation_time_and_alpha_both_set "give solver.alpha or solver.density_relaxation_time, not both" "$cases/sloshing_zhang_s32.toml" --set solver.alpha=0.1 --set solver.density_relaxation_time=0.02
 expect negative_relaxation_time "solver.density_relaxation_time: must be positive, or 0" "$base" --set solver.density_relaxation_time=-1
 expect negative_pressure_shifting "solver.shifting_pressure_coefficient: must not be negative" "$base" --set solver.shifting_pressure_coefficient=-1

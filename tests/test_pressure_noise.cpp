@@ -133,7 +133,8 @@ end = 5.0
 }
 
 // The shipped Sec. 3.2 case file (alpha = 0.1, SPS, shifting A = 6 with the speed floor, PPE rows
-// blended towards p = 0 over density ratios 0.90-0.95, the wall contact at 0.35 dx) at L/dx = 50
+// blended towards p = 0 over density ratios 0.90-0.95, the wall contact at 0.35 dx, C_s = 0.3, the
+// pressure at the step's midpoint) at L/dx = 50
 // over its full duration, t sqrt(g/L) = 39.2: the noise index of the left-wall pressure at y = d/2 over t in [1, 12.5] s,
 // the median of three runs (1e-9 dx perturbations, seeds 1-3: a single run is chaotic and an
 // occasional lone spike moves it), is at most the issue's 0.05. Without the blended rows the same
@@ -141,7 +142,8 @@ end = 5.0
 // contact-line particle joining the surface switched its row to p = 0 at once and moved the whole
 // wall's pressure; with them 0.040 / 0.050 / 0.044 and 0.047 / 0.045 / 0.048 (README, "Clean
 // pressure"); with the wall contact at 0.35 dx instead of 0.5, the 8-run medians fell from 0.046 /
-// 0.048 to 0.025 / 0.032 (docs/clean_pressure.md, "The wall contact's distance").
+// 0.048 to 0.025 / 0.032 (docs/clean_pressure.md, "The wall contact's distance"), and with C_s = 0.3 and
+// the midpoint to 0.017 / 0.014 ("The eddy viscosity's length", "The pressure at the step's midpoint").
 double case_file_noise_index(const char* scheme, int seed) {
   const CaseConfig c = load_case(ISPH_CASES_DIR "/sloshing_zhang_s32.toml",
                                  {"resolution.dx=0.02", std::string("solver.scheme=\"") + scheme + "\"", "resolution.jitter=1e-9",

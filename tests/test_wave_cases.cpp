@@ -151,6 +151,79 @@ TEST(Sloshing, PreviousPressureWithACoarseCorrectionFollowsTheLinearSolution) {
   EXPECT_EQ(coarse.crossings, 0u);
 }
 
+// The first sloshing mode's free part in a linear run of the Sec. 3.2 case file (a = 0.001 L,
+// L/dx = 50, dt = 2 ms) over the first two beat periods 2 pi / (omega_1 - omega) after t = 0.3 s:
+// the ratio of its amplitude in the second beat to that in the first. The tank's impulsive start
+// sets it, and inviscid theory keeps it. The step's map for an oscillation whose force is taken at
+// x_n + theta dt v_n has the determinant 1 + (omega dt)^2 (1/2 - theta): with the pressure at the
+// step's end (theta = 1) the free part loses (omega_1 dt)^2 / 4 a step, a factor exp(-dt omega_1^2
+// / 4 * 5.91 s) = 0.920 over a beat; at the midpoint (theta = 1/2) none. Whatever else damps it
+// (the eddy viscosity, the shifting) is the same in both runs, so the ratio of the two runs' ratios
+// is the time step's share alone: 1 / 0.920 = 1.087, held within a third of the effect. Measured
+// 1.086, the midpoint's own ratio 0.97 (docs/clean_pressure.md, "The pressure at the step's
+// midpoint").
+namespace {
+
+double free_part_ratio_over_a_beat(double theta) {
+  const CaseConfig c = load_case(ISPH_CASES_DIR "/sloshing_zhang_s32.toml",
+                                 {"resolution.dx=0.02", "motion.amplitude=0.001", "time.end=12.2",
+                                  "solver.pressure_stage=" + std::to_string(theta)});
+  Simulation sim(c);
+  const double L = 1.0, d = 0.5, omega1 = SloshingLinear::natural_frequency(0, L, d, g), omega = 0.8 * omega1;
+  const double pi = std::acos(-1.0), beat = 2.0 * pi / (omega1 - omega), start = 0.3;
+  // E_0 = (2 / L) sum_i V sin(pi (x_i - L/2) / L) in the tank's frame, fitted by least squares on
+  // cos and sin at omega and omega_1, one beat at a time (normal equations).
+  double ata[2][4][4] = {}, atb[2][4] = {};
+  const auto steps = static_cast<std::int64_t>(std::llround(c.end / sim.dt()));
+  for (std::int64_t s = 0; s < steps; ++s) {
+    sim.step();
+    const double t = sim.time();
+    if (t < start || t >= start + 2.0 * beat) continue;
+    const int w = t < start + beat ? 0 : 1;
+    const Particles& P = sim.particles();
+    const double shift = sim.bodies()[static_cast<int>(BodyId::tank)].x;
+    double e0 = 0.0;
+    for (std::size_t i = 0; i < P.n_fluid; ++i) e0 += std::sin(pi * (P.x[i] - shift - 0.5 * L) / L);
+    e0 *= 2.0 / L * P.volume();
+    const double basis[4] = {std::cos(omega * t), std::sin(omega * t), std::cos(omega1 * t), std::sin(omega1 * t)};
+    for (int r = 0; r < 4; ++r) {
+      for (int q = 0; q < 4; ++q) ata[w][r][q] += basis[r] * basis[q];
+      atb[w][r] += basis[r] * e0;
+    }
+  }
+  double amplitude[2];
+  for (int w = 0; w < 2; ++w) {  // Gaussian elimination: over a beat the four are nearly orthogonal
+    double (*A)[4] = ata[w];
+    double* y = atb[w];
+    for (int k = 0; k < 4; ++k)
+      for (int r = k + 1; r < 4; ++r) {
+        const double f = A[r][k] / A[k][k];
+        for (int q = k; q < 4; ++q) A[r][q] -= f * A[k][q];
+        y[r] -= f * y[k];
+      }
+    double x[4];
+    for (int k = 3; k >= 0; --k) {
+      x[k] = y[k];
+      for (int q = k + 1; q < 4; ++q) x[k] -= A[k][q] * x[q];
+      x[k] /= A[k][k];
+    }
+    amplitude[w] = std::hypot(x[2], x[3]);
+  }
+  std::printf("pressure_stage = %.2f: the first mode's free part %.4f mm in the first beat, %.4f mm in the second (ratio %.4f)\n",
+              theta, 1e3 * amplitude[0], 1e3 * amplitude[1], amplitude[1] / amplitude[0]);
+  return amplitude[1] / amplitude[0];
+}
+
+}  // namespace
+
+TEST(Sloshing, ThePressureAtTheStepsMidpointKeepsTheFreeModesAmplitude) {
+  const double end = free_part_ratio_over_a_beat(1.0), midpoint = free_part_ratio_over_a_beat(0.5);
+  const double predicted = 1.0 / std::exp(-0.002 * std::pow(SloshingLinear::natural_frequency(0, 1.0, 0.5, g), 2) / 4.0 * 5.91);
+  std::printf("midpoint over end: %.4f (the time step's share, predicted %.4f)\n", midpoint / end, predicted);
+  EXPECT_NEAR(midpoint / end, predicted, (predicted - 1.0) / 3.0);
+  EXPECT_GT(midpoint, 0.95);
+}
+
 TEST(SolitaryWave, CrestKeepsItsHeightAndCelerityOverTenDepths) {
   const std::string text = R"([case]
 kind = "solitary_wave"

@@ -82,6 +82,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "fluid.viscosity", c.viscosity);
   get(r, root, "fluid.gravity", c.gravity);
   get(r, root, "fluid.turbulence", c.turbulence);
+  get(r, root, "fluid.smagorinsky", c.smagorinsky);
   get(r, root, "geometry.tank_length", c.tank_length);
   get(r, root, "geometry.tank_height", c.tank_height);
   get(r, root, "geometry.column_width", c.column_width);
@@ -140,6 +141,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.wall_normal_velocity", c.wall_normal_velocity);
   get(r, root, "solver.wall_contact_ramp", c.wall_contact_ramp);
   get(r, root, "solver.wall_contact_distance", c.wall_contact_distance);
+  get(r, root, "solver.pressure_stage", c.pressure_stage);
   get(r, root, "solver.surface_density_reference", c.surface_density_reference);
   get(r, root, "solver.dry_walls", c.dry_walls);
   get(r, root, "solver.clamp_negative_pressure", c.clamp_negative_pressure);
@@ -156,6 +158,12 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
     r.fail("fluid.turbulence", r.where(root, "fluid.turbulence"),
            fmt::format("unknown turbulence model '{}' (expected \"none\" or \"sps\")", c.turbulence));
   if (c.viscosity < 0.0) r.fail("fluid.viscosity", r.where(root, "fluid.viscosity"), "must not be negative");
+  if (!(c.smagorinsky > 0.0 && c.smagorinsky <= 1.0))
+    r.fail("fluid.smagorinsky", r.where(root, "fluid.smagorinsky"),
+           fmt::format("must lie in (0, 1], the SPS closure's C_s (got {})", c.smagorinsky));
+  if (!(c.pressure_stage >= 0.5 && c.pressure_stage <= 1.0))
+    r.fail("solver.pressure_stage", r.where(root, "solver.pressure_stage"),
+           fmt::format("must lie in [0.5, 1]: below 0.5 the step amplifies an oscillation (got {})", c.pressure_stage));
   if (c.gravity < 0.0) r.fail("fluid.gravity", r.where(root, "fluid.gravity"), "must not be negative (it points down)");
   require_positive(r, root, "resolution.dx", c.dx);
   if (c.jitter_seed < 0) r.fail("resolution.jitter_seed", r.where(root, "resolution.jitter_seed"), "must not be negative");

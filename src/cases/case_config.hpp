@@ -58,6 +58,7 @@ struct CaseConfig {
   double viscosity = 1.0e-6;  // kinematic, m^2/s
   double gravity = 9.81;      // m/s^2, pointing down (-y)
   std::string turbulence = "none";  // "none" (laminar) or "sps" (Smagorinsky sub-particle scale)
+  double smagorinsky = 0.12;       // C_s of the SPS closure: nu_t = (C_s dx)^2 |S|
   // [geometry]
   double tank_length = 0.0;  // inner length; for a flume, geometry.flume_length (default 40 d)
   double tank_height = 0.0;
@@ -166,6 +167,10 @@ struct CaseConfig {
   // [dx] the wall contact stops a fluid particle's motion into a wall closer than this (a limiter;
   // physics/wall_contact.hpp); in [0.25, 1].
   double wall_contact_distance = 0.5;
+  // Where in the step the pressure is found: r* = r_n + theta dt u*, the walls at t_n + theta dt.
+  // 1: at the step's end (the paper's r* ~ r_{n+1}); a free oscillation then loses (omega dt)^2 / 4
+  // of its amplitude a step. 0.5: at its midpoint, which keeps it (README, "The method").
+  double pressure_stage = 1.0;
   bool clamp_negative_pressure = true;
   bool shifting = true;
   double shifting_coefficient = 2.0;

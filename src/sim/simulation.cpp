@@ -27,6 +27,7 @@ ViscosityParameters viscosity_parameters(const CaseConfig& c) {
   ViscosityParameters v;
   v.nu = c.viscosity;
   v.model = parse_turbulence_model(c.turbulence);
+  v.smagorinsky = c.smagorinsky;
   return v;
 }
 
@@ -139,7 +140,7 @@ void Simulation::restore(const Particles& particles, const SimulationClock& cloc
 StepReport Simulation::step() {
   Particles& P = particles_;
   const std::size_t n = P.size(), nf = P.n_fluid;
-  const double dt = dt_, gy = gravity_y_;
+  const double dt = dt_, gy = gravity_y_, theta = config_.pressure_stage;
   StepReport report;
   for (auto* a : {&xn_, &yn_, &un_, &vn_, &us_, &vs_}) a->resize(n);
   const OperatorContext ctx{P, pairs_};
@@ -164,12 +165,16 @@ StepReport Simulation::step() {
       xn_[i] = P.x[i]; yn_[i] = P.y[i]; un_[i] = P.u[i]; vn_[i] = P.v[i];
       us_[i] = P.u[i] + lu[i] * dt;
       vs_[i] = P.v[i] + (gy + lv[i]) * dt;
-      P.x[i] += us_[i] * dt;
-      P.y[i] += vs_[i] * dt;
+      P.x[i] += us_[i] * theta * dt;
+      P.y[i] += vs_[i] * theta * dt;
     }
   }
-  // The walls move to t_{n+1}: the pressure is found at r* ~ r_{n+1}.
-  place_walls(static_cast<double>(clock_.step + 1) * dt);
+  // The walls move to t_n + theta dt: the pressure is found at r* = r_n + theta dt u*, by default
+  // (theta = 1) at r* ~ r_{n+1}. For an oscillation x'' = -omega^2 x whose force is taken at
+  // x_n + theta dt v_n, the step's map (with the trapezoidal position update below) has the
+  // determinant 1 + (omega dt)^2 (1/2 - theta): theta = 1 takes (omega dt)^2 / 4 of the amplitude a
+  // step, theta = 1/2 keeps it (docs/clean_pressure.md, "The pressure at the step's midpoint").
+  place_walls((static_cast<double>(clock_.step) + theta) * dt);
   // Wall particles carry the intermediate velocity that the projection turns into the wall
   // velocity: u*_w = U_w + (g - a_w) dt, since their pressure gradient (Eq. 20) is rho (g - a_w).
   // The divergence of u* then sees the wall without a spurious source (still water stays still).
@@ -266,6 +271,7 @@ StepReport Simulation::step() {
   }
 
   // 3. Shifting at r_{n+1}; the density ratio there is kept for the diagnostics.
+  if (theta != 1.0) place_walls(static_cast<double>(clock_.step + 1) * dt);  // the walls at t_{n+1}
   compute_pairs(false);
   t0 = clock_type::now();
   compute_density_ratio(P, pairs_, kernel_, lattice_sum_, config_.dry_walls == "all" ? wall_wetness() : nullptr);
