@@ -3,8 +3,8 @@
 // conventional_operators.hpp and a viscosity per pair nu_ij = nu + (nu_t,i + nu_t,j) / 2.
 // nu_t is zero for laminar flow; with the sub-particle-scale (SPS) turbulence closure of
 // Shao & Gotoh (2005) it is the Smagorinsky eddy viscosity nu_t = (C_s dx)^2 |S|,
-// |S| = sqrt(2 S_ab S_ab), C_s = 0.12 unless the case sets fluid.smagorinsky. Wall particles move with the wall (no slip) and take the
-// eddy viscosity of their fluid partner.
+// |S| = sqrt(2 S_ab S_ab), C_s = 0.12 unless the case sets fluid.smagorinsky. Wall particles move
+// with the wall (no slip) and take the eddy viscosity of their fluid partner.
 #include <string>
 
 #include "core/workspace.hpp"
