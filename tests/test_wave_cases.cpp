@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "analysis/sloshing_linear.hpp"
 #include "analysis/solitary_wave.hpp"
 #include "cases/case_config.hpp"
@@ -173,7 +175,8 @@ double free_part_ratio_over_a_beat(double theta) {
   const double pi = std::acos(-1.0), beat = 2.0 * pi / (omega1 - omega), start = 0.3;
   // E_0 = (2 / L) sum_i V sin(pi (x_i - L/2) / L) in the tank's frame, fitted by least squares on
   // cos and sin at omega and omega_1, one beat at a time (normal equations).
-  double ata[2][4][4] = {}, atb[2][4] = {};
+  Eigen::Matrix4d ata[2] = {Eigen::Matrix4d::Zero(), Eigen::Matrix4d::Zero()};
+  Eigen::Vector4d atb[2] = {Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()};
   const auto steps = static_cast<std::int64_t>(std::llround(c.end / sim.dt()));
   for (std::int64_t s = 0; s < steps; ++s) {
     sim.step();
@@ -185,28 +188,13 @@ double free_part_ratio_over_a_beat(double theta) {
     double e0 = 0.0;
     for (std::size_t i = 0; i < P.n_fluid; ++i) e0 += std::sin(pi * (P.x[i] - shift - 0.5 * L) / L);
     e0 *= 2.0 / L * P.volume();
-    const double basis[4] = {std::cos(omega * t), std::sin(omega * t), std::cos(omega1 * t), std::sin(omega1 * t)};
-    for (int r = 0; r < 4; ++r) {
-      for (int q = 0; q < 4; ++q) ata[w][r][q] += basis[r] * basis[q];
-      atb[w][r] += basis[r] * e0;
-    }
+    const Eigen::Vector4d basis(std::cos(omega * t), std::sin(omega * t), std::cos(omega1 * t), std::sin(omega1 * t));
+    ata[w] += basis * basis.transpose();
+    atb[w] += basis * e0;
   }
   double amplitude[2];
-  for (int w = 0; w < 2; ++w) {  // Gaussian elimination: over a beat the four are nearly orthogonal
-    double (*A)[4] = ata[w];
-    double* y = atb[w];
-    for (int k = 0; k < 4; ++k)
-      for (int r = k + 1; r < 4; ++r) {
-        const double f = A[r][k] / A[k][k];
-        for (int q = k; q < 4; ++q) A[r][q] -= f * A[k][q];
-        y[r] -= f * y[k];
-      }
-    double x[4];
-    for (int k = 3; k >= 0; --k) {
-      x[k] = y[k];
-      for (int q = k + 1; q < 4; ++q) x[k] -= A[k][q] * x[q];
-      x[k] /= A[k][k];
-    }
+  for (int w = 0; w < 2; ++w) {
+    const Eigen::Vector4d x = ata[w].ldlt().solve(atb[w]);
     amplitude[w] = std::hypot(x[2], x[3]);
   }
   std::printf("pressure_stage = %.2f: the first mode's free part %.4f mm in the first beat, %.4f mm in the second (ratio %.4f)\n",
