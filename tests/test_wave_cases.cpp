@@ -166,7 +166,12 @@ TEST(Sloshing, PreviousPressureWithACoarseCorrectionFollowsTheLinearSolution) {
 // midpoint").
 namespace {
 
-double free_part_ratio_over_a_beat(double theta) {
+struct FreePartRun {
+  double ratio;  // the free part's amplitude in the second beat over that in the first
+  double dt, omega1, beat;
+};
+
+FreePartRun free_part_ratio_over_a_beat(double theta) {
   const CaseConfig c = load_case(ISPH_CASES_DIR "/sloshing_zhang_s32.toml",
                                  {"resolution.dx=0.02", "motion.amplitude=0.001", "time.end=12.2",
                                   "solver.pressure_stage=" + std::to_string(theta)});
@@ -199,14 +204,15 @@ double free_part_ratio_over_a_beat(double theta) {
   }
   std::printf("pressure_stage = %.2f: the first mode's free part %.4f mm in the first beat, %.4f mm in the second (ratio %.4f)\n",
               theta, 1e3 * amplitude[0], 1e3 * amplitude[1], amplitude[1] / amplitude[0]);
-  return amplitude[1] / amplitude[0];
+  return {amplitude[1] / amplitude[0], sim.dt(), omega1, beat};
 }
 
 }  // namespace
 
 TEST(Sloshing, ThePressureAtTheStepsMidpointKeepsTheFreeModesAmplitude) {
-  const double end = free_part_ratio_over_a_beat(1.0), midpoint = free_part_ratio_over_a_beat(0.5);
-  const double predicted = 1.0 / std::exp(-0.002 * std::pow(SloshingLinear::natural_frequency(0, 1.0, 0.5, g), 2) / 4.0 * 5.91);
+  const FreePartRun end_run = free_part_ratio_over_a_beat(1.0);
+  const double end = end_run.ratio, midpoint = free_part_ratio_over_a_beat(0.5).ratio;
+  const double predicted = 1.0 / std::exp(-end_run.dt * end_run.omega1 * end_run.omega1 / 4.0 * end_run.beat);
   std::printf("midpoint over end: %.4f (the time step's share, predicted %.4f)\n", midpoint / end, predicted);
   EXPECT_NEAR(midpoint / end, predicted, (predicted - 1.0) / 3.0);
   EXPECT_GT(midpoint, 0.95);
