@@ -94,6 +94,11 @@ grep -q 'not a sloshing case' "$work/err.txt" || { cat "$work/err.txt"; exit 1; 
 /usr/bin/python3 "$tools/sloshing_nonlinear.py" --case "$cases/sloshing_zhang_s32.toml" --amplitude 0.005 --end 0.3 --out "$work/flag.csv" 2> /dev/null
 /usr/bin/python3 "$tools/sloshing_nonlinear.py" --length 1 --depth 0.5 --amplitude 0.005 --omega-ratio 0.8 --end 0.3 --out "$work/bare.csv" 2> /dev/null
 cmp "$work/flag.csv" "$work/bare.csv" || { echo "--amplitude beside --case was not used"; exit 1; }
+# A case that gives omega as a ratio keeps the ratio in a tank of another length, as the solver
+# does (omega = 0.8 omega_1 of the 2 m tank, not the 1 m tank's omega).
+/usr/bin/python3 "$tools/sloshing_nonlinear.py" --case "$cases/sloshing_zhang_s32.toml" --length 2 --end 0.3 --out "$work/long_flag.csv" 2> /dev/null
+/usr/bin/python3 "$tools/sloshing_nonlinear.py" --length 2 --depth 0.5 --amplitude 0.01 --omega-ratio 0.8 --end 0.3 --out "$work/long_bare.csv" 2> /dev/null
+cmp "$work/long_flag.csv" "$work/long_bare.csv" || { echo "--length beside --case kept the 1 m tank's omega"; exit 1; }
 mkdir -p "$work/run"
 /usr/bin/python3 - "$work/linear.csv" "$work/run/probes.csv" <<'PY'
 import sys

@@ -6,7 +6,8 @@ usage: sloshing_nonlinear.py [--case TOML] [--length L --depth D --amplitude A -
                              [--compare RUN_DIR [RUN_DIR ...] [--gauge NAME ...]]
 
 Without --case all four of --length, --depth, --amplitude and --omega-ratio are needed; with
-it, those given replace the case's values.
+it, those given replace the case's values (a case's motion.omega_ratio stays a ratio: with
+--length or --depth, omega follows the new tank's omega_1, as in `isph run --set`).
 
 Solves the sloshing of the case's rectangular tank, swaying as X(t) = a sin(omega t) from an
 impulsive start (the start of the linear solution, src/analysis/sloshing_linear.hpp, and of the
@@ -194,6 +195,12 @@ def case_parameters(path):
     return L, d, a, omega, g, case.get("time", {}).get("end")
 
 
+def case_omega_ratio(path):
+    """The case's motion.omega_ratio, or None where it gives omega itself."""
+    with open(path, "rb") as f:
+        return tomllib.load(f).get("motion", {}).get("omega_ratio")
+
+
 def eq23(num, ref):
     return float(np.sqrt(np.mean((num - ref) ** 2)) / np.max(np.abs(ref)))
 
@@ -242,12 +249,16 @@ def main():
     args = parser.parse_args()
     try:
         if args.case:  # the flags given beside it replace the case's values
-            L, d, a, omega, g, end = case_parameters(args.case)
-            L = args.length if args.length is not None else L
-            d = args.depth if args.depth is not None else d
+            L0, d0, a, omega, g, end = case_parameters(args.case)
+            L = args.length if args.length is not None else L0
+            d = args.depth if args.depth is not None else d0
             a = args.amplitude if args.amplitude is not None else a
-            if args.omega_ratio is not None:
-                omega = args.omega_ratio * natural_frequency(L, d, g)
+            # A case that gives omega as a ratio keeps the ratio in another tank, as the solver does.
+            ratio = args.omega_ratio
+            if ratio is None and case_omega_ratio(args.case) is not None:
+                ratio = case_omega_ratio(args.case)
+            if ratio is not None:
+                omega = ratio * natural_frequency(L, d, g)
         else:
             L, d, a, r, g, end = args.length, args.depth, args.amplitude, args.omega_ratio, G, None
             if None in (L, d, a, r):
