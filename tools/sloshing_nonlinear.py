@@ -180,6 +180,12 @@ def solve(length, depth, amplitude, omega, end, order, modes, dt, g=G, progress=
 
 def case_parameters(path):
     """(L, d, a, omega, g, end) of a sloshing case file."""
+    L, d, a, omega, _, g, end = case_values(path)
+    return L, d, a, omega, g, end
+
+
+def case_values(path):
+    """(L, d, a, omega, omega_ratio, g, end) of a sloshing case file; omega_ratio None where it gives omega."""
     with open(path, "rb") as f:
         case = tomllib.load(f)
     if case.get("case", {}).get("kind") != "sloshing":
@@ -191,14 +197,9 @@ def case_parameters(path):
     g = case.get("fluid", {}).get("gravity", G)
     if None in (L, d, a) or ("omega" in motion) == ("omega_ratio" in motion):
         raise ValueError(f"{path}: needs geometry.tank_length, geometry.water_depth, motion.amplitude and one of motion.omega and motion.omega_ratio")
-    omega = motion["omega"] if "omega" in motion else motion["omega_ratio"] * natural_frequency(L, d, g)
-    return L, d, a, omega, g, case.get("time", {}).get("end")
-
-
-def case_omega_ratio(path):
-    """The case's motion.omega_ratio, or None where it gives omega itself."""
-    with open(path, "rb") as f:
-        return tomllib.load(f).get("motion", {}).get("omega_ratio")
+    ratio = motion.get("omega_ratio")
+    omega = motion["omega"] if ratio is None else ratio * natural_frequency(L, d, g)
+    return L, d, a, omega, ratio, g, case.get("time", {}).get("end")
 
 
 def eq23(num, ref):
@@ -249,14 +250,12 @@ def main():
     args = parser.parse_args()
     try:
         if args.case:  # the flags given beside it replace the case's values
-            L0, d0, a, omega, g, end = case_parameters(args.case)
-            L = args.length if args.length is not None else L0
-            d = args.depth if args.depth is not None else d0
+            L, d, a, omega, ratio, g, end = case_values(args.case)
+            L = args.length if args.length is not None else L
+            d = args.depth if args.depth is not None else d
             a = args.amplitude if args.amplitude is not None else a
             # A case that gives omega as a ratio keeps the ratio in another tank, as the solver does.
-            ratio = args.omega_ratio
-            if ratio is None and case_omega_ratio(args.case) is not None:
-                ratio = case_omega_ratio(args.case)
+            ratio = args.omega_ratio if args.omega_ratio is not None else ratio
             if ratio is not None:
                 omega = ratio * natural_frequency(L, d, g)
         else:
