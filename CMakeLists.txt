@@ -37,6 +37,7 @@ add_library(isph_core STATIC
   src/core/particles.cpp
   src/physics/pair_geometry.cpp
   src/physics/free_surface.cpp
+  src/physics/wall_mirror.cpp
   src/physics/wall_wetness.cpp
   src/physics/conventional_operators.cpp
   src/physics/quadratic_fit_operators.cpp

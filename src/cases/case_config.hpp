@@ -163,6 +163,11 @@ struct CaseConfig {
   // README, "Clean pressure"): 0, Eq. (20) alone; 1, the pressure step that stops each fluid
   // neighbour's normal velocity relative to the wall in one step.
   double wall_normal_velocity = 0.0;
+  // The wall pressure: "neighbours", Eq. (20), each fluid neighbour's pressure continued
+  // hydrostatically to the wall particle; "mirror", the fluid pressure at the wall particle's
+  // mirror image across the face (linear moving-least-squares weights) continued along the
+  // normal, Eq. (20) where those weights do not apply (physics/wall_mirror.hpp).
+  std::string wall_pressure = "neighbours";
   double wall_contact_ramp = 0.0;  // [dx] the wall contact slows approaching water from its distance + this, a limiter
   // [dx] the wall contact stops a fluid particle's motion into a wall closer than this (a limiter;
   // physics/wall_contact.hpp); in [0.25, 1].

@@ -125,6 +125,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "dry_walls", Type::string, kAll, 0},
       {"solver", "surface_blend", Type::number, kAll, 0},
       {"solver", "surface_pressure", Type::string, kAll, 0},
+      {"solver", "wall_pressure", Type::string, kAll, 0},
       {"solver", "wall_normal_velocity", Type::number, kAll, 0},
       {"solver", "wall_contact_ramp", Type::number, kAll, 0},
       {"solver", "wall_contact_distance", Type::number, kAll, 0},

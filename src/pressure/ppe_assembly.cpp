@@ -23,6 +23,11 @@ std::uint8_t anchor_state(const double* val, std::uint32_t n, std::uint32_t d) {
   return val[d] > off * (1.0 + 1e-9) ? kLevel[0] : kUnreached;
 }
 
+// Whether wall particle k's row takes the pressure at its mirror image (PpeInputs::wall_mirror).
+bool mirrored(const PpeInputs& in, std::size_t k) {
+  return in.wall_mirror && in.wall_mirror->applies(k);
+}
+
 }  // namespace
 
 void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
@@ -55,7 +60,7 @@ void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
         s += pg.w(P.x[i] - P.x[j], P.y[i] - P.y[j]);
       }
       wall_weight_sum_[i - nf] = s;
-      active = s > 0.0;
+      active = s > 0.0 || mirrored(in, i - nf);
     }
     unknown_[i] = active;
     unknowns_ += active;
@@ -79,9 +84,14 @@ void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = particle_of_[r];
     std::uint32_t len = 1;
-    if (unknown_[i] && row_stored(i, nf))
+    if (unknown_[i] && i >= nf && mirrored(in, i - nf)) {
+      const WallMirrorStencils& m = *in.wall_mirror;
+      for (std::uint32_t a = m.start[i - nf]; a < m.start[i - nf + 1]; ++a)
+        if (unknown_[m.index[a]]) ++len;
+    } else if (unknown_[i] && row_stored(i, nf)) {
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
         if (unknown_[list.index[k]]) ++len;
+    }
     a_.row_start[r + 1] = len;
   }
   a_.row_start[0] = 0;
@@ -143,23 +153,35 @@ void PpeSystem::assemble(const PpeInputs& in, PpeContents contents) {
         if (in.surface_pressure) rhs += in.dirichlet_share[i] * diag * in.surface_pressure[i];
       }
     } else {
-      const double inv_s = 1.0 / wall_weight_sum_[i - nf];
+      const double s = wall_weight_sum_[i - nf], inv_s = s > 0.0 ? 1.0 / s : 0.0;
       const double gx = in.gravity_x - P.wall_ax[i - nf], gy = in.gravity_y - P.wall_ay[i - nf];
       const double nx = normal_velocity ? in.wall_normal_x[i - nf] : 0.0, ny = normal_velocity ? in.wall_normal_y[i - nf] : 0.0;
       diag = 1.0;
-      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        const std::uint32_t j = list.index[k];
-        const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
-        const double w = pg.w(rx, ry) * inv_s;
-        rhs += rho0 * w * (gx * rx + gy * ry);
-        if (normal_velocity) {
-          const double dn = -(rx * nx + ry * ny);
-          const double un = (in.u_star[j] - in.u_star[i]) * nx + (in.v_star[j] - in.v_star[i]) * ny;
-          rhs -= share * rho0 * w * dn * un / dt;
+      const bool mirror = mirrored(in, i - nf);
+      if (mirror) {  // the pressure at the mirror image, continued along the normal
+        const WallMirrorStencils& m = *in.wall_mirror;
+        rhs -= rho0 * (gx * in.wall_mirror_x[i - nf] + gy * in.wall_mirror_y[i - nf]);
+        for (std::uint32_t a = m.start[i - nf]; a < m.start[i - nf + 1]; ++a) {
+          const std::uint32_t j = m.index[a];
+          if (unknown_[j]) { col[len] = row_of_[j]; val[len] = -m.weight[a]; ++len; }
+          else rhs += m.weight[a] * prescribed(j);
         }
-        if (unknown_[j]) { col[len] = row_of_[j]; val[len] = -w; ++len; }
-        else rhs += w * prescribed(j);
       }
+      if (!mirror || normal_velocity)
+        for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+          const std::uint32_t j = list.index[k];
+          const double rx = P.x[i] - P.x[j], ry = P.y[i] - P.y[j];
+          const double w = pg.w(rx, ry) * inv_s;
+          if (normal_velocity) {
+            const double dn = -(rx * nx + ry * ny);
+            const double un = (in.u_star[j] - in.u_star[i]) * nx + (in.v_star[j] - in.v_star[i]) * ny;
+            rhs -= share * rho0 * w * dn * un / dt;
+          }
+          if (mirror) continue;
+          rhs += rho0 * w * (gx * rx + gy * ry);
+          if (unknown_[j]) { col[len] = row_of_[j]; val[len] = -w; ++len; }
+          else rhs += w * prescribed(j);
+        }
     }
     val[0] = diag;
     b_[r] = rhs;

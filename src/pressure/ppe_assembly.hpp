@@ -38,6 +38,7 @@
 #include "core/particles.hpp"
 #include "physics/conventional_operators.hpp"
 #include "physics/pair_geometry.hpp"
+#include "physics/wall_mirror.hpp"
 #include "pressure/sparse_matrix.hpp"
 
 namespace isph {
@@ -73,6 +74,14 @@ struct PpeInputs {
   const double* wall_normal_x = nullptr;
   const double* wall_normal_y = nullptr;
   double normal_velocity_share = 1.0;  // the share of that step the wall rows carry
+  // Given (all three): a wall row takes the fluid pressure at the wall particle's mirror image,
+  // r_w + o with o = (wall_mirror_x, wall_mirror_y)[i - n_fluid], continued across the face along
+  // the normal, p_w = sum_j s_j p_j - rho0 (g - a_w).o (physics/wall_mirror.hpp), where its
+  // stencil applies; Eq. (20) over the wall particle's own neighbours where not, and everywhere
+  // when nullptr. The normal-velocity term above comes from the own neighbours either way.
+  const WallMirrorStencils* wall_mirror = nullptr;
+  const double* wall_mirror_x = nullptr;
+  const double* wall_mirror_y = nullptr;
 };
 
 enum class PpeContents {

@@ -211,6 +211,12 @@ StepReport Simulation::step() {
       in.wall_normal_x = wall_normal_x_.data();
       in.wall_normal_y = wall_normal_y_.data();
     }
+    if (config_.wall_pressure == "mirror") {
+      wall_mirror_.compute(P, search_, kernel_, scene_.wall_mirror_x, scene_.wall_mirror_y);
+      in.wall_mirror = &wall_mirror_;
+      in.wall_mirror_x = scene_.wall_mirror_x.data();
+      in.wall_mirror_y = scene_.wall_mirror_y.data();
+    }
     const Workspace::Lease options = workspace_.borrow(3, nf);  // the optional inputs, as configured
     if (config_.surface_density_reference) {
       fill_density_reference(options[0]);

@@ -29,6 +29,7 @@
 #include "physics/shifting.hpp"
 #include "physics/viscosity.hpp"
 #include "physics/wall_contact.hpp"
+#include "physics/wall_mirror.hpp"
 #include "physics/wall_wetness.hpp"
 #include "pressure/gnn/gnn_pressure.hpp"
 #include "pressure/ppe_solver.hpp"
@@ -195,6 +196,7 @@ class Simulation {
   std::vector<double> wall_normal_x_, wall_normal_y_;  // per wall particle, into the fluid
   std::vector<double> p_previous_, p_before_gnn_;
   std::vector<double> wall_wetness_;  // per wall particle
+  WallMirrorStencils wall_mirror_;  // solver.wall_pressure = "mirror"
   std::vector<std::uint32_t> order_;
 };
 
