@@ -16,6 +16,7 @@ add_executable(isph_unit_tests
   test_ppe_assembly.cpp
   test_ppe_layout.cpp
   test_shifting.cpp
+  test_free_surface_quadrants.cpp
   test_wall_mirror.cpp
   test_wall_rows.cpp
   test_wall_contact.cpp

@@ -69,10 +69,10 @@ TEST_P(LobovskyScheme, SensorOneAndVolume) {
   // 0.724 rho g H in the experiment, within 15 %. Volume within 1 %. The noise of sensor 1 over
   // that window, rms(p - p_bar) with p_bar its centred moving average over 0.1 in t sqrt(g/H)
   // (the clean-pressure issue's hf rms), below 0.1 rho g H: twice the target; over the
-  // unperturbed run and 7 perturbed ones of the case file the largest is 0.097 / 0.068
-  // (conventional / cq; medians 0.043 / 0.049; the unperturbed conventional run is that 0.097,
-  // the cq one 0.040), 0.049 / 0.074 with p = 0 on the surface particles (the file before the
-  // layer pressure), against 0.24-0.27 (medians of 5 seeds) before the clean-pressure changes.
+  // unperturbed run and 7 perturbed ones of the case file the largest is 0.099 / 0.069
+  // (conventional / cq; medians 0.038 / 0.036), the unperturbed runs 0.035 / 0.050; with p = 0 on
+  // the surface particles and no bound on the quadrant test (the file before session 45) 0.049 /
+  // 0.074, against 0.24-0.27 (medians of 5 seeds) before the clean-pressure changes.
   const double H = 0.3, g = 9.81;
   isph::CaseConfig c = isph::load_case(ISPH_CASES_DIR "/dam_break_lobovsky_h300.toml",
                                        {"resolution.dx=0.01", std::string("solver.scheme=\"") + GetParam().scheme + "\""});

@@ -139,6 +139,7 @@ void read_values(const Reader& r, const toml::table& root, CaseConfig& c) {
   get(r, root, "solver.surface_blend", c.surface_blend);
   get(r, root, "solver.surface_pressure", c.surface_pressure);
   get(r, root, "solver.wall_pressure", c.wall_pressure);
+  get(r, root, "solver.surface_quadrant_density_max", c.surface_quadrant_density_max);
   get(r, root, "solver.wall_normal_velocity", c.wall_normal_velocity);
   get(r, root, "solver.wall_contact_ramp", c.wall_contact_ramp);
   get(r, root, "solver.wall_contact_distance", c.wall_contact_distance);
@@ -252,6 +253,9 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (!(c.surface_blend >= 0.0 && c.surface_blend <= 0.1))
     r.fail("solver.surface_blend", r.where(root, "solver.surface_blend"),
            fmt::format("must lie in [0, 0.1], a band of density ratios above the free-surface threshold 0.9 (got {})", c.surface_blend));
+  if (c.surface_quadrant_density_max != 0.0 && !(c.surface_quadrant_density_max > 0.9))
+    r.fail("solver.surface_quadrant_density_max", r.where(root, "solver.surface_quadrant_density_max"),
+           fmt::format("must be 0 (no bound) or above the free-surface threshold 0.9 (got {})", c.surface_quadrant_density_max));
   if (c.wall_pressure != "neighbours" && c.wall_pressure != "mirror")
     r.fail("solver.wall_pressure", r.where(root, "solver.wall_pressure"),
            fmt::format("unknown value '{}' (expected \"neighbours\" or \"mirror\")", c.wall_pressure));

@@ -159,6 +159,9 @@ struct CaseConfig {
   // that p = 0 lies on the surface rather than dx/2 below it (README, "Clean pressure"). With
   // surface_blend, the blended rows tend to that value instead of 0.
   std::string surface_pressure = "zero";
+  // The free-surface detection's quadrant test (3) flags only particles whose density ratio is at
+  // most this (physics/free_surface.hpp); 0: no bound (the default).
+  double surface_quadrant_density_max = 0.0;
   // The share of the projection's wall term that the wall rows carry (PpeInputs::u_star ...;
   // README, "Clean pressure"): 0, Eq. (20) alone; 1, the pressure step that stops each fluid
   // neighbour's normal velocity relative to the wall in one step.

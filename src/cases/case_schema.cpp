@@ -126,6 +126,7 @@ const std::vector<KeySpec>& case_keys() {
       {"solver", "surface_blend", Type::number, kAll, 0},
       {"solver", "surface_pressure", Type::string, kAll, 0},
       {"solver", "wall_pressure", Type::string, kAll, 0},
+      {"solver", "surface_quadrant_density_max", Type::number, kAll, 0},
       {"solver", "wall_normal_velocity", Type::number, kAll, 0},
       {"solver", "wall_contact_ramp", Type::number, kAll, 0},
       {"solver", "wall_contact_distance", Type::number, kAll, 0},

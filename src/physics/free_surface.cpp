@@ -32,6 +32,8 @@ void FreeSurfaceDetector::detect(Particles& particles, const PairGeometry& pairs
   const NeighbourList& list = pairs.neighbours;
   compute_density_ratio(particles, pairs, kernel, lattice_sum, wall_wetness);
   const double threshold = params_.density_ratio_threshold;
+  const double quadrant_max = params_.quadrant_density_ratio_max > 0.0 ? params_.quadrant_density_ratio_max
+                                                                       : std::numeric_limits<double>::infinity();
   candidate_.resize(nf);
   // Free-surface particles for the fs_pa test: those of the previous detection, and those whose
   // density ratio makes them candidates now.
@@ -68,7 +70,7 @@ void FreeSurfaceDetector::detect(Particles& particles, const PairGeometry& pairs
     } else if (particles.density_ratio[i] <= threshold) {
       surface = fs_pa || (count_axis <= 2 && count_diagonal <= 2);
     } else {
-      surface = fs_pa && (!fs_pb || !fs_pc);
+      surface = fs_pa && (!fs_pb || !fs_pc) && particles.density_ratio[i] <= quadrant_max;
     }
     particles.free_surface[i] = surface ? 1 : 0;
   }

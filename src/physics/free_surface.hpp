@@ -9,7 +9,11 @@
 // fs_pa = 1 and a quadrant is empty in either partition. fs_pa = 1 where more than one neighbour
 // is a free-surface particle: one of the previous detection, or one whose density ratio is at
 // most 0.9 now (compressed fronts have free-surface particles with high density ratios, which
-// the density test alone would miss).
+// the density test alone would miss). A bound on the density ratio of test (3), where given,
+// leaves out the particles denser than it: beside an air pocket under a spacing across, a
+// particle in a compressed cluster (density ratios 1.2-1.3) with one empty quadrant flips its
+// flag from step to step, and its row between the interior one and p = 0 (docs/clean_pressure.md,
+// "Kept: the Lobovsky file's surface particles at the pressure of their half spacing").
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +26,9 @@ namespace isph {
 
 struct FreeSurfaceParameters {
   double density_ratio_threshold = 0.9;
+  // Test (3) flags only particles whose density ratio is at most this (CaseConfig::
+  // surface_quadrant_density_max); 0: no bound.
+  double quadrant_density_ratio_max = 0.0;
 };
 
 class FreeSurfaceDetector {
