@@ -40,8 +40,10 @@ bool linear_weights(const Particles& P, double mx, double my, double inv_h, cons
 void WallMirrorStencils::compute(const Particles& P, const NeighbourSearch& search, const CubicSpline2D& kernel,
                                  const std::vector<double>& mirror_x, const std::vector<double>& mirror_y) {
   const std::size_t nf = P.n_fluid, nw = P.size() - nf;
+  const auto image_x = [&](std::size_t k) { return P.x[nf + k] + mirror_x[k]; };
+  const auto image_y = [&](std::size_t k) { return P.y[nf + k] + mirror_y[k]; };
   const auto each_fluid_neighbour = [&](std::size_t k, auto&& f) {
-    const double mx = P.x[nf + k] + mirror_x[k], my = P.y[nf + k] + mirror_y[k];
+    const double mx = image_x(k), my = image_y(k);
     search.for_each_candidate(mx, my, [&](std::uint32_t j) {
       if (j >= nf) return;
       const double ex = P.x[j] - mx, ey = P.y[j] - my, r2 = ex * ex + ey * ey;
@@ -64,8 +66,8 @@ void WallMirrorStencils::compute(const Particles& P, const NeighbourSearch& sear
   for (std::size_t k = 0; k < nw; ++k) {
     std::uint32_t c = start[k];
     each_fluid_neighbour(k, [&](std::uint32_t j, double w) { index[c] = j; weight[c] = w; ++c; });
-    taken[k] = linear_weights(P, P.x[nf + k] + mirror_x[k], P.y[nf + k] + mirror_y[k], inv_h, index.data() + start[k],
-                              start[k + 1] - start[k], weight.data() + start[k]);
+    taken[k] = linear_weights(P, image_x(k), image_y(k), inv_h, index.data() + start[k], start[k + 1] - start[k],
+                              weight.data() + start[k]);
   }
 }
 

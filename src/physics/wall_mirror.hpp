@@ -10,7 +10,7 @@
 // along it. Eq. (20) instead continues each fluid neighbour's pressure from where that neighbour
 // is, by rho0 (g - a_w).(r_w - r_j): hydrostatic along the wall as well as across it, which
 // departs from the fluid's where it accelerates, and goes past the free surface's p = 0 at the
-// contact line (docs/clean_pressure.md, "The wall pressure at the mirror image").
+// contact line (docs/clean_pressure.md, "Built: the wall pressure at the mirror image").
 //
 // p(r_m) is interpolated from the fluid particles within the kernel support of r_m (free-surface
 // particles with their prescribed pressure among them) by the moving-least-squares weights that

@@ -59,7 +59,7 @@ Simulation::Simulation(const CaseConfig& config)
       cq_(kernel_.h()),
       cq_scheme_(config.scheme == "cq"),
       viscosity_(viscosity_parameters(config)),
-      detector_(FreeSurfaceParameters{0.9, config.surface_quadrant_density_max}),
+      detector_(FreeSurfaceParameters{.quadrant_density_ratio_max = config.surface_quadrant_density_max}),
       ppe_(ppe_parameters(config), workspace_),
       shifting_(shifting_parameters(config), kernel_, config.dx) {
   if (config.uses_gnn()) gnn_ = std::make_unique<GnnPressure>(config.model, config.dx, config.gnn_precision);
