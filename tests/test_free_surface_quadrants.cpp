@@ -60,7 +60,7 @@ TEST(FreeSurfaceQuadrants, TheBoundLeavesDenseParticlesBesideAPocketOut) {
   build(unbounded);
   build(bounded);
   FreeSurfaceDetector().detect(unbounded.P, unbounded.pairs, unbounded.kernel, unbounded.lattice_sum);
-  FreeSurfaceDetector(FreeSurfaceParameters{0.9, 1.0}).detect(bounded.P, bounded.pairs, bounded.kernel, bounded.lattice_sum);
+  FreeSurfaceDetector(FreeSurfaceParameters{.quadrant_density_ratio_max = 1.0}).detect(bounded.P, bounded.pairs, bounded.kernel, bounded.lattice_sum);
   const std::size_t n = unbounded.P.n_fluid;
   std::size_t dense_flagged = 0, kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
