@@ -6,7 +6,8 @@
 # A right-wall gauge whose error repeats the 3 Hz part and reverses the 6 Hz part correlates
 # +1 and -1 with the left wall's in those bands (--correlate).
 # By symmetry (--symmetry right_wall) the common 3 Hz part is the even part, 5.66 %, and the
-# reversed 6 Hz part the odd part's error, 2.83 %.
+# reversed 6 Hz part the odd part's error, 2.83 %, each in its own band of the table's last two
+# columns (odd, even): [2, 4) Hz 0 and 5.66 %, [4, 10) Hz 2.83 and 0 %.
 # Against a --reference that carries the common 3 Hz part (as a nonlinear solution carries the even
 # harmonics), the [2, 4) band's difference and the even part's error vanish; a reference that ends
 # before the run is refused.
@@ -44,6 +45,10 @@ check '[4, 10)' 2.83 5
 check '[0.5, 1)' 70.71 3   # the analytical wave's rms, 50/sqrt(2) mm
 check '[2, 4)' 1.00 6
 check '[4, 10)' -1.00 6
+check '[2, 4)' 0.00 7
+check '[2, 4)' 5.66 8
+check '[4, 10)' 2.83 7
+check '[4, 10)' 0.00 8
 grep -q "odd part's error 2.83 %, even part 5.66 %" "$work/out.txt" || { echo "the symmetry split is not 2.83 / 5.66 %"; exit 1; }
 if /usr/bin/python3 "$tools/gauge_error_bands.py" "$work/run" --gauge left_wall --symmetry left_wall 2> "$work/err.txt"; then echo "a gauge that is not its mirror was accepted"; exit 1; fi
 grep -q 'not opposite' "$work/err.txt"

@@ -18,7 +18,8 @@ solutions are opposite (the two walls of a swaying tank, where the sway drives o
 antisymmetric modes): the odd part (num - num_NAME) / 2 against the gauge's analytical signal,
 the linear theory's own scope, and the even part (num + num_NAME) / 2, which the linear solution
 has none of (second-order harmonics and set-up, and symmetric noise). Their squares add up to
-the square of the Eq. (23) error when the two are uncorrelated.
+the square of the Eq. (23) error when the two are uncorrelated. The band table then ends with
+two more columns, the odd and the even part's error in each band.
 --reference CSV takes each gauge's reference from CSV (a time column and one column a gauge, as
 tools/sloshing_nonlinear.py --out writes, interpolated to the run's sample times) in place of its
 analytical column: the error then lies against that solution, and with --symmetry the even part
@@ -111,12 +112,14 @@ def main():
         if scale == 0.0:
             sys.exit(f"error: the analytical column of gauge {g} is zero in the window: Eq. (23) is undefined")
         split = None
+        odd_error = even_error = None
         if args.symmetry:
             mirror, mirror_ana = probes[args.symmetry][window], reference[args.symmetry][window]
             if not args.reference and np.max(np.abs(mirror_ana + ana)) > 1e-6 * scale:
                 sys.exit(f"error: the analytical columns of {g} and {args.symmetry} are not opposite: no mirror symmetry to split by")
-            split = (np.sqrt(np.mean(((num - mirror) / 2 - (ana - mirror_ana) / 2) ** 2)),
-                     np.sqrt(np.mean(((num + mirror) / 2 - (ana + mirror_ana) / 2) ** 2)))
+            odd_error = (num - mirror) / 2 - (ana - mirror_ana) / 2
+            even_error = (num + mirror) / 2 - (ana + mirror_ana) / 2
+            split = (np.sqrt(np.mean(odd_error ** 2)), np.sqrt(np.mean(even_error ** 2)))
         try:
             rows, total = band_split(t[window], num, ana, edges + [np.inf])
         except ValueError as e:
@@ -130,7 +133,8 @@ def main():
         if args.correlate:
             other = probes[args.correlate][window] - reference[args.correlate][window]
         print("  band [Hz]        analytical  numerical  difference   (rms, % of max|analytical|)"
-              + (f"   correlation with {args.correlate}'s error" if other is not None else ""))
+              + (f"   correlation with {args.correlate}'s error" if other is not None else "")
+              + ("   odd part, even part" if split else ""))
         for lo, hi, a, n, d in rows:
             label = f"[{lo:g}, {hi:g})" if np.isfinite(hi) else f"[{lo:g}, Nyquist]"
             line = f"  {label:<16} {100 * a / scale:9.2f}  {100 * n / scale:9.2f}  {100 * d / scale:10.2f}"
@@ -139,6 +143,9 @@ def main():
                 # Bands without error (round-off, below 1e-6 of max|analytical|) have no correlation.
                 tiny = 1e-6 * scale
                 line += f"   {np.corrcoef(mine, theirs)[0, 1]:+.2f}" if min(np.std(mine), np.std(theirs)) > tiny else "   -"
+            if split:
+                parts = [np.sqrt(np.mean(band_pass(t[window], e, lo, hi) ** 2)) for e in (odd_error, even_error)]
+                line += f"   {100 * parts[0] / scale:8.2f}  {100 * parts[1] / scale:8.2f}"
             print(line)
 
 
