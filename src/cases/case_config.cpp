@@ -16,6 +16,7 @@
 #include "cases/case_schema.hpp"
 #include "cases/scene_builder.hpp"
 #include "geometry/solids.hpp"
+#include "physics/free_surface.hpp"
 #include "pressure/ppe_solver.hpp"
 
 namespace isph {
@@ -250,12 +251,13 @@ void validate_common(const Reader& r, const toml::table& root, CaseConfig& c) {
   if (!(c.density_relaxation_time >= 0.0) || !std::isfinite(c.density_relaxation_time))
     r.fail("solver.density_relaxation_time", r.where(root, "solver.density_relaxation_time"),
            fmt::format("must be positive, or 0 for solver.alpha (got {})", c.density_relaxation_time));
+  const double surface_threshold = FreeSurfaceParameters{}.density_ratio_threshold;
   if (!(c.surface_blend >= 0.0 && c.surface_blend <= 0.1))
     r.fail("solver.surface_blend", r.where(root, "solver.surface_blend"),
-           fmt::format("must lie in [0, 0.1], a band of density ratios above the free-surface threshold 0.9 (got {})", c.surface_blend));
-  if (c.surface_quadrant_density_max != 0.0 && !(c.surface_quadrant_density_max > 0.9))
+           fmt::format("must lie in [0, 0.1], a band of density ratios above the free-surface threshold {} (got {})", surface_threshold, c.surface_blend));
+  if (c.surface_quadrant_density_max != 0.0 && !(c.surface_quadrant_density_max > surface_threshold))
     r.fail("solver.surface_quadrant_density_max", r.where(root, "solver.surface_quadrant_density_max"),
-           fmt::format("must be 0 (no bound) or above the free-surface threshold 0.9 (got {})", c.surface_quadrant_density_max));
+           fmt::format("must be 0 (no bound) or above the free-surface threshold {} (got {})", surface_threshold, c.surface_quadrant_density_max));
   if (c.wall_pressure != "neighbours" && c.wall_pressure != "mirror")
     r.fail("solver.wall_pressure", r.where(root, "solver.wall_pressure"),
            fmt::format("unknown value '{}' (expected \"neighbours\" or \"mirror\")", c.wall_pressure));
