@@ -111,30 +111,29 @@ def main():
         scale = np.max(np.abs(ana))
         if scale == 0.0:
             sys.exit(f"error: the analytical column of gauge {g} is zero in the window: Eq. (23) is undefined")
-        split = None
-        odd_error = even_error = None
+        odd_error = even_error = None  # by the mirror symmetry, with --symmetry
         if args.symmetry:
             mirror, mirror_ana = probes[args.symmetry][window], reference[args.symmetry][window]
             if not args.reference and np.max(np.abs(mirror_ana + ana)) > 1e-6 * scale:
                 sys.exit(f"error: the analytical columns of {g} and {args.symmetry} are not opposite: no mirror symmetry to split by")
             odd_error = (num - mirror) / 2 - (ana - mirror_ana) / 2
             even_error = (num + mirror) / 2 - (ana + mirror_ana) / 2
-            split = (np.sqrt(np.mean(odd_error ** 2)), np.sqrt(np.mean(even_error ** 2)))
         try:
             rows, total = band_split(t[window], num, ana, edges + [np.inf])
         except ValueError as e:
             sys.exit(f"error: {path}: {e}")
         print(f"{g}: Eq. (23) error {100 * total / scale:.2f} % over t in [{t[window][0]:g}, {t[window][-1]:g}] s")
-        if split:
+        if odd_error is not None:
             even = "even part's error" if args.reference else "even part"  # against the reference's own even part
-            print(f"  by symmetry with {args.symmetry}: odd part's error {100 * split[0] / scale:.2f} %, "
-                  f"{even} {100 * split[1] / scale:.2f} % (rms, % of max|analytical|)")
+            odd_rms, even_rms = (np.sqrt(np.mean(e ** 2)) for e in (odd_error, even_error))
+            print(f"  by symmetry with {args.symmetry}: odd part's error {100 * odd_rms / scale:.2f} %, "
+                  f"{even} {100 * even_rms / scale:.2f} % (rms, % of max|analytical|)")
         other = None
         if args.correlate:
             other = probes[args.correlate][window] - reference[args.correlate][window]
         print("  band [Hz]        analytical  numerical  difference   (rms, % of max|analytical|)"
               + (f"   correlation with {args.correlate}'s error" if other is not None else "")
-              + ("   odd part, even part" if split else ""))
+              + ("   odd part, even part" if odd_error is not None else ""))
         for lo, hi, a, n, d in rows:
             label = f"[{lo:g}, {hi:g})" if np.isfinite(hi) else f"[{lo:g}, Nyquist]"
             line = f"  {label:<16} {100 * a / scale:9.2f}  {100 * n / scale:9.2f}  {100 * d / scale:10.2f}"
@@ -143,7 +142,7 @@ def main():
                 # Bands without error (round-off, below 1e-6 of max|analytical|) have no correlation.
                 tiny = 1e-6 * scale
                 line += f"   {np.corrcoef(mine, theirs)[0, 1]:+.2f}" if min(np.std(mine), np.std(theirs)) > tiny else "   -"
-            if split:
+            if odd_error is not None:
                 parts = [np.sqrt(np.mean(band_pass(t[window], e, lo, hi) ** 2)) for e in (odd_error, even_error)]
                 line += f"   {100 * parts[0] / scale:8.2f}  {100 * parts[1] / scale:8.2f}"
             print(line)

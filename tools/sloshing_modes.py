@@ -91,6 +91,11 @@ def free_frequency(t, e, omega, w1, t0=START, t1=math.inf):
     return best[1]
 
 
+def consecutive_windows(period, last):
+    """Windows [t0, t1] of the given length, one after another from START, that end by `last`."""
+    return [(START + k * period, START + (k + 1) * period) for k in range(int((last - START) // period))]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("runs", metavar="RUN_DIR", nargs="+")
@@ -113,7 +118,7 @@ def main():
             out = sloshing_nonlinear.solve(L, d, a, omega, last, 4, 128, 0.001, g)
             ref_t, ref_e = out[:, 0], out[:, 4]
         beat = 2.0 * math.pi / (w1 - omega)
-        windows = [(START + k * beat, START + (k + 1) * beat) for k in range(int((last - START) // beat))]
+        windows = consecutive_windows(beat, last)
         if not windows:
             raise ValueError(f"the runs end at t = {last:g} s, before one beat period ({beat:.2f} s) after t = {START} s")
         tl = np.linspace(0.0, last, int(last / 0.005) + 1)
@@ -127,7 +132,7 @@ def main():
             cells = "".join(f"   {1e3 * f:12.4g} / {1e3 * gg:6.4g}" for f, gg in (fit(t, e, omega, wf, t0, t1) for t0, t1 in windows))
             print(f"  {name[:28]:28s} {wf / w1:10.4f}{cells}")
         if args.half_beats:
-            halves = [(START + k * beat / 2, START + (k + 1) * beat / 2) for k in range(int((last - START) // (beat / 2)))]
+            halves = consecutive_windows(beat / 2, last)
             print(f"Over half beat periods ({beat / 2:.2f} s): the free part's frequency over omega_1, fitted in each, and F / G at it (mm):")
             print("  " + f"{'':28s}" + "".join(f"   [{t0:5.2f}, {t1:5.2f}] s  freq. F / G" for t0, t1 in halves))
             for name, t, e in rows:
